@@ -1,0 +1,23 @@
+# The integer core: what runs on the device. No float, no heap, no exceptions.
+set(QR_CORE_FLAGS -Wall -Wextra -Wdouble-promotion -Wfloat-conversion $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
+
+# Format-independent math: fixed point, frames, clipping.
+add_library(qraster_core STATIC src/fixmath.cpp src/frame.cpp src/clip.cpp)
+target_include_directories(qraster_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR})
+target_compile_options(qraster_core PRIVATE ${QR_CORE_FLAGS})
+if(QR_EXTRA_DEFINES)
+  target_compile_definitions(qraster_core PUBLIC ${QR_EXTRA_DEFINES})
+endif()
+
+# The pipeline, once per framebuffer format (QR_PIXEL_FORMAT at compile time;
+# each format lives in its own inline namespace, so the host links all three).
+if(NOT DEFINED QR_PIPELINE_FORMATS)
+  set(QR_PIPELINE_FORMATS RGB565 RGB888 GRAY4)
+endif()
+foreach(fmt IN LISTS QR_PIPELINE_FORMATS)
+  string(TOLOWER ${fmt} lower)
+  add_library(qraster_pipeline_${lower} STATIC src/pipeline.cpp)
+  target_compile_definitions(qraster_pipeline_${lower} PRIVATE QR_PIXEL_FORMAT=QR_FMT_${fmt})
+  target_compile_options(qraster_pipeline_${lower} PRIVATE ${QR_CORE_FLAGS})
+  target_link_libraries(qraster_pipeline_${lower} PUBLIC qraster_core)
+endforeach()

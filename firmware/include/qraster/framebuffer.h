@@ -1,0 +1,85 @@
+// The framebuffer formats, chosen at compile time (QR_PIXEL_FORMAT), and the
+// store that turns a Q16 colour into a pixel. Colour math keeps Q16 per
+// channel until this store; RGB565 is the rounded RGB888 value.
+#pragma once
+#include <stdint.h>
+
+#include "qraster/q.h"
+
+namespace qr {
+
+struct Rgb8 {
+    uint8_t r, g, b;
+};
+
+// Q16 colour, clamped to [0, 1], to 8 bits, rounding to nearest.
+inline uint8_t colour_to_u8(qc16_t c) {
+    const int32_t v = clamp_i32(c, 0, kColourOne);
+    return static_cast<uint8_t>((v * 255 + (1 << 15)) >> 16);
+}
+
+inline uint16_t rgb888_to_rgb565(Rgb8 c) {
+    const uint32_t r5 = (c.r * 31u + 127u) / 255u, g6 = (c.g * 63u + 127u) / 255u, b5 = (c.b * 31u + 127u) / 255u;
+    return static_cast<uint16_t>((r5 << 11) | (g6 << 5) | b5);
+}
+
+// Luma (ITU-R BT.601 weights, integer) to 4 bits, for the 16-grey OLED.
+inline uint8_t rgb888_to_gray8(Rgb8 c) {
+    return static_cast<uint8_t>((c.r * 77u + c.g * 150u + c.b * 29u + 128u) >> 8);
+}
+
+// Everything that depends on the pixel format lives in an inline namespace
+// named after it, so one host program can link the core in several formats.
+#if QR_PIXEL_FORMAT == QR_FMT_RGB565
+inline namespace fmt_rgb565 {
+typedef uint16_t pixel_t;
+constexpr int kPixelBytes = 2;
+inline pixel_t pack_pixel(Rgb8 c, int, int) { return rgb888_to_rgb565(c); }
+}  // namespace fmt_rgb565
+#elif QR_PIXEL_FORMAT == QR_FMT_RGB888
+inline namespace fmt_rgb888 {
+struct pixel_t {
+    uint8_t r, g, b;
+};
+constexpr int kPixelBytes = 3;
+inline pixel_t pack_pixel(Rgb8 c, int, int) { return {c.r, c.g, c.b}; }
+}  // namespace fmt_rgb888
+#elif QR_PIXEL_FORMAT == QR_FMT_GRAY4
+inline namespace fmt_gray4 {
+typedef uint8_t pixel_t;  // one 4-bit grey per byte in the framebuffer; the panel packs two per byte
+constexpr int kPixelBytes = 1;
+// Ordered (4x4 Bayer) dithering from 8 to 4 bits: keeps the shading's gradient
+// on a 16-level panel instead of banding.
+inline pixel_t pack_pixel(Rgb8 c, int x, int y) {
+    static const uint8_t kBayer[4][4] = {{0, 8, 2, 10}, {12, 4, 14, 6}, {3, 11, 1, 9}, {15, 7, 13, 5}};
+    const uint32_t g = rgb888_to_gray8(c);            // 0..255
+    const uint32_t v = (g * 15u * 16u + 127u) / 255u;  // 0..240, 4 bits of fraction
+    const uint32_t q = (v + kBayer[y & 3][x & 3]) >> 4;
+    return static_cast<pixel_t>(q > 15 ? 15 : q);
+}
+}  // namespace fmt_gray4
+#else
+#error "unknown QR_PIXEL_FORMAT"
+#endif
+
+#if QR_PIXEL_FORMAT == QR_FMT_RGB565
+#define QR_FORMAT_NAMESPACE fmt_rgb565
+#elif QR_PIXEL_FORMAT == QR_FMT_RGB888
+#define QR_FORMAT_NAMESPACE fmt_rgb888
+#else
+#define QR_FORMAT_NAMESPACE fmt_gray4
+#endif
+
+inline namespace QR_FORMAT_NAMESPACE {
+// The render target: colour and depth planes of width x height, row-major,
+// owned by the caller (static arrays on a device).
+struct Target {
+    int width, height;
+    pixel_t* color;
+    depth_t* depth;
+};
+
+void clear_target(Target& t, pixel_t background);
+}  // namespace QR_FORMAT_NAMESPACE
+
+}  // namespace qr

@@ -1,0 +1,56 @@
+// The specular power max(R.V, 0)^s as a precomputed table.
+//
+// The table is indexed by u = 1 - x (x = R.V as Q20), not by x: x^s only
+// differs from 0 by more than a quarter level for u < ln(1020)/s, so the
+// table covers just that interval, with a step of 2^step_shift Q20 units
+// chosen by the generator (host/pow_table_gen.cpp, run by the host's scene
+// conversion) from s so that linear interpolation stays within the error
+// bound. Its size is therefore set by the exponent, roughly 60 entries for
+// any s, and the interval it covers shrinks as s grows.
+#pragma once
+#include <stdint.h>
+
+#include "qraster/q.h"
+
+namespace qr {
+
+constexpr int kPowInputFrac = 20;
+constexpr uint32_t kPowOne = 1u << kPowInputFrac;
+
+struct PowTable {
+    const uint32_t* value;  // x^s at u = i * 2^step_shift, Q16 (65536 = 1.0)
+    uint16_t count;         // entries; u beyond (count - 1) steps gives 0
+    uint8_t step_shift;     // log2 of the step in Q20 units of u, >= 1
+    uint16_t exponent;      // s, for the repeated-squaring method
+};
+
+// x^s in Q16 (65536 = 1.0) for x in Q20, x <= 0 gives 0.
+inline uint32_t pow_lookup(const PowTable& t, int32_t x_q20) {
+    if (x_q20 <= 0) return 0;
+    const uint32_t x = x_q20 >= static_cast<int32_t>(kPowOne) ? kPowOne : static_cast<uint32_t>(x_q20);
+#if QR_POW_METHOD == 2
+    // Repeated squaring in Q30 (exact exponent, no table).
+    uint64_t base = static_cast<uint64_t>(x) << 10, acc = 1ull << 30;
+    for (uint32_t e = t.exponent; e; e >>= 1) {
+        if (e & 1) acc = (acc * base + (1ull << 29)) >> 30;
+        base = (base * base + (1ull << 29)) >> 30;
+    }
+    return static_cast<uint32_t>((acc + (1u << 13)) >> 14);
+#else
+    const uint32_t u = kPowOne - x;
+    const uint32_t i = u >> t.step_shift;
+    if (i + 1 >= t.count) return 0;
+    const uint32_t a = t.value[i], b = t.value[i + 1];
+#if QR_POW_METHOD == 1
+    const uint32_t frac = u & ((1u << t.step_shift) - 1);
+    const uint32_t v = (frac >> (t.step_shift - 1)) ? b : a;  // nearest entry
+#else
+    // Linear interpolation; the table decreases with u, so a >= b.
+    const uint32_t frac = u & ((1u << t.step_shift) - 1);
+    const uint32_t v = a - static_cast<uint32_t>((static_cast<uint64_t>(a - b) * frac + (1u << (t.step_shift - 1))) >> t.step_shift);
+#endif
+    return v;
+#endif
+}
+
+}  // namespace qr

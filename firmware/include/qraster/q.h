@@ -1,0 +1,80 @@
+// Every fixed-point format of the integer core, its range, and the few
+// rounding primitives that move between them. The type names say the format
+// (as CMSIS-DSP's q15_t/q31_t do): a reader never guesses the fraction bits.
+//
+//   Format          type      value                     range / notes
+//   --------------  --------  ------------------------  ---------------------------------
+//   length (LU)     int32_t   x * 2^-length_frac world   |x| < 2^30; length_frac is chosen
+//                             units                      per scene by the host from its
+//                                                        bounds (scene.h)
+//   mesh position   int16_t   LU                         |x| < 2^15 (host refuses larger)
+//   mesh normal     q14_t     Q1.14 (int16)              unit vectors, [-1, 1]
+//   rotation        q30_t     Q2.30 (int32)              rotation matrix entries, [-1, 1]
+//   vertex rotation q14_t     Q1.14                      per-frame copy for the vertex stage
+//   unit vector     unit_t    Q(31-U).U, U=QR_UNIT_FRAC  fragment-program N, L, V, R
+//   colour          qc16_t    Q15.16 (int32)             1.0 = 65536; may exceed 1 before
+//                                                        the clamp at the store
+//   pow input       uint32_t  Q20                        x in [0, 1] (pow_table.h)
+//   screen coord    int32_t   Q.QR_SUBPIXEL_BITS pixels  inside the guard band (raster.h)
+//   depth           depth_t   unsigned, QR_DEPTH_BITS    0 = nearest
+#pragma once
+#include <stdint.h>
+
+#include "qraster/config.h"
+
+namespace qr {
+
+typedef int16_t q14_t;
+typedef int32_t q30_t;
+typedef int32_t qc16_t;
+
+constexpr int kQ14 = 14;
+constexpr int kQ30 = 30;
+constexpr int kColourFrac = 16;
+constexpr qc16_t kColourOne = 1 << kColourFrac;
+constexpr int kUnitFrac = QR_UNIT_FRAC;
+constexpr int kSubpixelBits = QR_SUBPIXEL_BITS;
+
+static_assert(QR_UNIT_FRAC >= 12 && QR_UNIT_FRAC <= 30, "QR_UNIT_FRAC out of range");
+static_assert(QR_SUBPIXEL_BITS >= 4 && QR_SUBPIXEL_BITS <= 8, "QR_SUBPIXEL_BITS out of range");
+
+// Products of two unit vectors: 32 bits suffice when both fit in 16 bits.
+#if QR_UNIT_FRAC <= 14
+typedef int32_t unit_t;
+typedef int32_t unit_wide_t;
+#else
+typedef int32_t unit_t;
+typedef int64_t unit_wide_t;
+#endif
+
+#if QR_DEPTH_BITS == 16
+typedef uint16_t depth_t;
+#elif QR_DEPTH_BITS == 24
+typedef uint32_t depth_t;  // 24 significant bits: the interpolants are limited to 2^24 (raster.h)
+#else
+#error "QR_DEPTH_BITS must be 16 or 24"
+#endif
+constexpr uint32_t kDepthMax = (1u << QR_DEPTH_BITS) - 1u;
+
+// Round-to-nearest arithmetic shift right (ties toward +infinity), for shift >= 1.
+// Written without shifting negative values left, so UBSan stays quiet.
+constexpr int32_t rshift_round(int32_t v, int shift) {
+    return static_cast<int32_t>((static_cast<int64_t>(v) + (int64_t{1} << (shift - 1))) >> shift);
+}
+constexpr int64_t rshift_round64(int64_t v, int shift) {
+    return (v + (int64_t{1} << (shift - 1))) >> shift;
+}
+
+// Multiply two Q2.30 values, rounding.
+constexpr q30_t mul_q30(q30_t a, q30_t b) {
+    return static_cast<q30_t>(rshift_round64(static_cast<int64_t>(a) * b, kQ30));
+}
+
+constexpr int32_t clamp_i32(int32_t v, int32_t lo, int32_t hi) {
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+constexpr int64_t clamp_i64(int64_t v, int64_t lo, int64_t hi) {
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
+}  // namespace qr

@@ -1,0 +1,59 @@
+// The fixed-point scene the core renders: produced once on the host from the
+// glTF scene (host/convert.cpp) and, on a device, stored as const data in
+// flash (tools/scene_to_c). Nothing here is allocated at run time.
+#pragma once
+#include <stdint.h>
+
+#include "qraster/fixmath.h"
+#include "qraster/frame.h"
+#include "qraster/pow_table.h"
+#include "qraster/q.h"
+
+namespace qr {
+
+constexpr int kMaxFrames = 16;
+
+// The seed's material with the light colour folded in: each term of
+// I = LC*(Ka*Ca + Kd*Cd*max(N.L,0) + Ks*Cs*max(R.V,0)^s) is one constant per
+// channel, so the shaders do one multiply per term and channel.
+struct FixedMaterial {
+    qc16_t ambient[3];   // LC * Ka * Ca
+    qc16_t diffuse[3];   // LC * Kd * Cd
+    qc16_t specular[3];  // LC * Ks * Cs
+    PowTable pow;        // x^s, s = shininess
+};
+
+struct FrameInit {
+    int8_t parent;  // index into FixedScene::frames, -1 = the scene root
+    RigidTransform to_parent;
+};
+
+struct FixedScene {
+    int8_t length_frac;  // 1 LU = 2^-length_frac scene units (informative: the core never needs it)
+    uint16_t vertex_count;
+    uint32_t triangle_count;
+    const Vec3s* positions;     // LU, object frame
+    const Vec3s* normals;       // Q1.14 unit
+    const uint16_t* indices;    // 3 per triangle, counter-clockwise = front
+    FixedMaterial material;
+    // Perspective camera: looks down -Z of its frame, +Y up.
+    uint32_t inv_tan_half_fov_q16;  // 1 / tan(yfov / 2), Q16
+    int32_t znear;                  // LU, > 0
+    // Bounding sphere of the mesh in the object frame: sets the depth range.
+    Vec3i bound_centre;  // LU
+    int32_t bound_radius;  // LU
+    uint8_t frame_count;
+    int8_t mesh_frame, camera_frame, light_frame;
+    FrameInit frames[kMaxFrames];
+};
+
+// The live scene graph: the frames of a FixedScene, whose transforms the
+// application may change between frames (move the bunny, move the light).
+struct SceneGraph {
+    Frame frame[kMaxFrames];
+    uint8_t count;
+};
+
+void init_scene_graph(const FixedScene& scene, SceneGraph* graph);
+
+}  // namespace qr

@@ -1,0 +1,170 @@
+#include "convert.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace qr::host {
+namespace {
+
+[[noreturn]] void fail(const std::string& element, const std::string& problem) {
+    throw ConvertError(element + ": " + problem);
+}
+
+std::string num(double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return b;
+}
+
+int32_t to_lu(double v, int frac, const std::string& element) {
+    const double q = std::ldexp(v, frac);
+    if (!std::isfinite(q) || std::fabs(q) >= std::ldexp(1.0, 30))
+        fail(element, "length " + num(v) + " does not fit the scene's fixed-point range (|x| < " +
+                          num(std::ldexp(1.0, 30 - frac)) + " at this scale)");
+    return static_cast<int32_t>(std::lround(q));
+}
+
+q30_t to_q30(double v) { return static_cast<q30_t>(std::lround(std::ldexp(std::clamp(v, -1.0, 1.0), 30))); }
+
+qc16_t to_colour(double v, const std::string& element) {
+    if (!(v >= 0 && v < kColourLimit)) fail(element, "colour term " + num(v) + " outside [0, " + num(kColourLimit) + ")");
+    return static_cast<qc16_t>(std::lround(v * 65536.0));
+}
+
+// The nodes the render needs: the mesh, camera and light nodes and their ancestors.
+std::vector<int> needed_nodes(const Scene& s) {
+    std::vector<char> keep(s.nodes.size(), 0);
+    for (int n : {s.mesh_node, s.camera.node, s.light.node})
+        for (int i = n; i >= 0; i = s.nodes[i].parent) keep[i] = 1;
+    std::vector<int> order;
+    // Parents before children: walk depth by depth.
+    for (size_t pass = 0; pass < s.nodes.size() && order.size() < s.nodes.size(); ++pass)
+        for (size_t i = 0; i < s.nodes.size(); ++i) {
+            if (!keep[i]) continue;
+            const int p = s.nodes[i].parent;
+            int depth = 0;
+            for (int a = p; a >= 0; a = s.nodes[a].parent) ++depth;
+            if (static_cast<size_t>(depth) == pass) order.push_back(static_cast<int>(i));
+        }
+    return order;
+}
+
+}  // namespace
+
+RigidTransform to_fixed_transform(const glm::dquat& rotation, const glm::dvec3& translation, int length_frac) {
+    const glm::dmat3 m = glm::mat3_cast(glm::normalize(rotation));
+    RigidTransform t{};
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) t.rotation.m[r][c] = to_q30(m[c][r]);  // glm is column-major
+    t.translation = {to_lu(translation.x, length_frac, "translation.x"), to_lu(translation.y, length_frac, "translation.y"),
+                     to_lu(translation.z, length_frac, "translation.z")};
+    return t;
+}
+
+std::unique_ptr<ConvertedScene> convert_scene(const Scene& s) {
+    auto out = std::make_unique<ConvertedScene>();
+    const Mesh& mesh = s.mesh;
+    if (mesh.positions.empty() || mesh.indices.size() < 3) fail("mesh", "no triangles");
+    if (mesh.positions.size() > 65535)
+        fail("mesh", std::to_string(mesh.positions.size()) + " vertices: the core's index type (uint16) holds at most 65535");
+    if (mesh.normals.size() != mesh.positions.size()) fail("mesh", "normal count differs from position count");
+
+    // Length scale: the largest power of two that keeps every mesh coordinate in int16.
+    double extent = 0;
+    for (const auto& p : mesh.positions) extent = std::max({extent, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+    if (!(extent > 0) || !std::isfinite(extent)) fail("mesh", "positions are all zero or not finite");
+    const int frac = static_cast<int>(std::floor(std::log2(32766.0 / extent)));
+    if (frac > 60 || frac < -60) fail("mesh", "extent " + num(extent) + " outside what any fixed-point scale can hold");
+    FixedScene& f = out->fixed;
+    f.length_frac = static_cast<int8_t>(frac);
+
+    out->positions.reserve(mesh.positions.size());
+    for (const auto& p : mesh.positions)
+        out->positions.push_back({static_cast<int16_t>(std::lround(std::ldexp(p.x, frac))),
+                                  static_cast<int16_t>(std::lround(std::ldexp(p.y, frac))),
+                                  static_cast<int16_t>(std::lround(std::ldexp(p.z, frac)))});
+    for (const auto& n : mesh.normals) {
+        const glm::dvec3 u = glm::normalize(n);
+        out->normals.push_back({static_cast<int16_t>(std::lround(u.x * 16384.0)), static_cast<int16_t>(std::lround(u.y * 16384.0)),
+                                static_cast<int16_t>(std::lround(u.z * 16384.0))});
+    }
+    for (uint32_t i : mesh.indices) {
+        if (i >= mesh.positions.size()) fail("mesh.indices", "index " + std::to_string(i) + " out of range");
+        out->indices.push_back(static_cast<uint16_t>(i));
+    }
+
+    // Bounding sphere (box centre, farthest vertex), for the depth range.
+    glm::dvec3 lo(1e300), hi(-1e300);
+    for (const auto& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    const glm::dvec3 centre = (lo + hi) * 0.5;
+    double radius = 0;
+    for (const auto& p : mesh.positions) radius = std::max(radius, glm::length(p - centre));
+    f.bound_centre = {to_lu(centre.x, frac, "mesh bounds"), to_lu(centre.y, frac, "mesh bounds"), to_lu(centre.z, frac, "mesh bounds")};
+    f.bound_radius = to_lu(radius, frac, "mesh bounds") + 2;
+
+    // Material, with the light colour folded in.
+    const Material& m = s.material;
+    for (int c = 0; c < 3; ++c) {
+        const double lc = s.light.color[c];
+        const std::string ch = std::string("material (channel ") + "rgb"[c] + ")";
+        f.material.ambient[c] = to_colour(lc * m.ka * m.Ca[c], ch + ".ambient");
+        f.material.diffuse[c] = to_colour(lc * m.kd * m.Cd[c], ch + ".diffuse");
+        f.material.specular[c] = to_colour(lc * m.ks * m.Cs[c], ch + ".specular");
+        if (lc * (m.ka * m.Ca[c] + m.kd * m.Cd[c] + m.ks * m.Cs[c]) >= kColourLimit)
+            fail(ch, "light colour x (ka Ca + kd Cd + ks Cs) = " + num(lc * (m.ka * m.Ca[c] + m.kd * m.Cd[c] + m.ks * m.Cs[c])) +
+                         " exceeds the colour range " + num(kColourLimit));
+    }
+    try {
+        out->pow = make_pow_table(m.shininess);
+    } catch (const std::exception& e) {
+        fail("material.shininess", e.what());
+    }
+    f.material.pow = out->pow.view();
+
+    // Camera.
+    const double t = std::tan(s.camera.yfov / 2);
+    if (!(s.camera.yfov > 1e-4 && s.camera.yfov < 3.1)) fail("camera.yfov", num(s.camera.yfov) + " rad outside (1e-4, 3.1)");
+    f.inv_tan_half_fov_q16 = static_cast<uint32_t>(std::lround(65536.0 / t));
+    f.znear = to_lu(s.camera.znear, frac, "camera.znear");
+    if (f.znear < 1) fail("camera.znear", num(s.camera.znear) + " is below one length unit at this scale");
+
+    // Frames: only what the render needs, parents first.
+    const std::vector<int> order = needed_nodes(s);
+    if (order.size() > static_cast<size_t>(kMaxFrames))
+        fail("nodes", std::to_string(order.size()) + " frames needed, the core holds " + std::to_string(kMaxFrames));
+    out->frame_of_node.assign(s.nodes.size(), -1);
+    for (size_t k = 0; k < order.size(); ++k) out->frame_of_node[order[k]] = static_cast<int>(k);
+    f.frame_count = static_cast<uint8_t>(order.size());
+    for (size_t k = 0; k < order.size(); ++k) {
+        const Node& n = s.nodes[order[k]];
+        f.frames[k].parent = static_cast<int8_t>(n.parent >= 0 ? out->frame_of_node[n.parent] : -1);
+        try {
+            f.frames[k].to_parent = to_fixed_transform(n.rotation, n.translation, frac);
+        } catch (const ConvertError& e) {
+            fail("nodes[" + std::to_string(order[k]) + "] (" + n.name + ")", e.what());
+        }
+    }
+    f.mesh_frame = static_cast<int8_t>(out->frame_of_node[s.mesh_node]);
+    f.camera_frame = static_cast<int8_t>(out->frame_of_node[s.camera.node]);
+    f.light_frame = static_cast<int8_t>(out->frame_of_node[s.light.node]);
+
+    // The light and the eye in the object frame must fit too (they are
+    // computed by the core every frame).
+    const glm::dmat4 to_obj = glm::inverse(node_to_scene(s, s.mesh_node));
+    const glm::dvec3 light = glm::dvec3(to_obj * node_to_scene(s, s.light.node) * glm::dvec4(0, 0, 0, 1));
+    const glm::dvec3 eye = glm::dvec3(to_obj * node_to_scene(s, s.camera.node) * glm::dvec4(0, 0, 0, 1));
+    for (int c = 0; c < 3; ++c) {
+        to_lu(light[c] * 2.0, frac, "light position in the object frame");
+        to_lu(eye[c] * 2.0, frac, "camera position in the object frame");
+    }
+
+    f.vertex_count = static_cast<uint16_t>(out->positions.size());
+    f.triangle_count = static_cast<uint32_t>(out->indices.size() / 3);
+    f.positions = out->positions.data();
+    f.normals = out->normals.data();
+    f.indices = out->indices.data();
+    return out;
+}
+
+}  // namespace qr::host

@@ -1,0 +1,43 @@
+// The host scene (double) to the integer core's FixedScene, once per scene.
+// The length scale is chosen from the scene's bounds so the mesh uses the
+// whole int16 range; geometry the formats cannot hold is refused.
+#pragma once
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "pow_table_gen.h"
+#include "qraster/scene.h"
+#include "scene.h"
+
+namespace qr::host {
+
+struct ConvertError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// Owns the arrays a FixedScene points into. Not copyable (the view points here).
+struct ConvertedScene {
+    std::vector<Vec3s> positions, normals;
+    std::vector<uint16_t> indices;
+    PowTableData pow;
+    FixedScene fixed{};
+    std::vector<int> frame_of_node;  // host node index -> FixedScene frame index (-1 if not kept)
+
+    ConvertedScene() = default;
+    ConvertedScene(const ConvertedScene&) = delete;
+    ConvertedScene& operator=(const ConvertedScene&) = delete;
+};
+
+// Throws ConvertError with one line naming the element and the limit.
+std::unique_ptr<ConvertedScene> convert_scene(const Scene& scene);
+
+// A rigid transform (quaternion + translation in scene units) in the core's
+// format, for updating a frame between renders.
+RigidTransform to_fixed_transform(const glm::dquat& rotation, const glm::dvec3& translation, int length_frac);
+
+// Colour sums must stay below this (Q16), the rasterizer's varying range.
+constexpr double kColourLimit = 31.99;
+
+}  // namespace qr::host

@@ -1,0 +1,1041 @@
+// glTF 2.0 -> qr::host::Scene.
+//
+// tinygltf parses the JSON and loads the buffers; everything we then use
+// (indices into arrays, byte ranges, values) is checked here again, because
+// tinygltf 2.7 checks few of them. Before tinygltf sees the file we check what
+// could make it read or allocate too much: the GLB container, declared buffer
+// sizes and external buffer URIs; its file-system callbacks only open the
+// buffer files checked here, so it never reads images or anything else.
+//
+// Debian's libtinygltf-dev ships the implementation compiled into
+// libtinygltf.so (CMake target TinyGLTF::TinyGLTF), so this file does NOT
+// define TINYGLTF_IMPLEMENTATION / STB_IMAGE_IMPLEMENTATION: doing so would
+// define every tinygltf symbol a second time next to the shared library's.
+// Images are never decoded: the image loader callback ignores them.
+#include "gltf_scene.h"
+
+#include <tiny_gltf.h>
+
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <utility>
+
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "glTF buffers are little-endian; memcpy reads assume the host is too");
+
+namespace qr::host {
+namespace {
+
+namespace fs = std::filesystem;
+using tinygltf::Model;
+
+// ---------------------------------------------------------------- messages
+
+// Thrown inside the loader; load_gltf_scene adds the path.
+struct Bad {
+    std::string element, problem;
+};
+
+[[noreturn]] void fail(std::string element, std::string problem) {
+    throw Bad{std::move(element), std::move(problem)};
+}
+
+template <class I>
+std::string at(const std::string& array, I i) {
+    return array + "[" + std::to_string(i) + "]";
+}
+
+// tinygltf's messages are several lines; ours must be one.
+std::string one_line(const std::string& text) {
+    std::istringstream in(text);
+    std::string out, line;
+    while (std::getline(in, line)) {
+        while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+        if (line.empty()) continue;
+        out += (out.empty() ? "" : "; ") + line;
+    }
+    return out;
+}
+
+std::string num(double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+}
+
+std::string vec(glm::dvec3 v) { return "(" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + ")"; }
+
+std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+
+bool ends_with(const std::string& s, const std::string& end) {
+    return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
+}
+
+std::string plural(size_t n, const std::string& word) {
+    const std::string many = ends_with(word, "ex")   ? word.substr(0, word.size() - 2) + "ices"
+                             : ends_with(word, "sh") ? word + "es"
+                                                     : word + "s";
+    return std::to_string(n) + " " + (n == 1 ? word : many);
+}
+
+std::string join(const std::vector<std::string>& parts, const std::string& sep) {
+    std::string out;
+    for (const auto& p : parts) out += (out.empty() ? "" : sep) + p;
+    return out;
+}
+
+bool valid(int i, size_t n) { return i >= 0 && static_cast<size_t>(i) < n; }
+
+bool finite(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+bool non_negative(glm::dvec3 v) { return finite(v) && v.x >= 0 && v.y >= 0 && v.z >= 0; }
+
+// ---------------------------------------------------------------- files
+
+// A .gltf with one buffer as a base64 data: URI is 4/3 of the buffer.
+constexpr std::uint64_t kMaxFileBytes = 2 * kMaxBufferBytes;
+
+bool read_bytes(const std::string& path, std::uint64_t limit, std::vector<unsigned char>& out,
+                std::string& why) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) return why = "no such file", false;
+    if (!fs::is_regular_file(path, ec)) return why = "not a regular file", false;
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (ec) return why = ec.message(), false;
+    if (size > limit)
+        return why = std::to_string(size) + " bytes exceeds the limit of " + std::to_string(limit) + " bytes",
+               false;
+    out.resize(size);
+    std::ifstream in(path, std::ios::binary);
+    if (!in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(size)))
+        return why = "read error", false;
+    return true;
+}
+
+std::string folder_of(const std::string& path) {
+    const std::string dir = fs::path(path).parent_path().string();
+    return dir.empty() ? "." : dir;
+}
+
+// ---------------------------------------------------------------- GLB container
+
+constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
+constexpr std::uint32_t kChunkJson = 0x4E4F534A;
+constexpr std::uint32_t kChunkBin = 0x004E4942;
+
+std::uint32_t le32(const unsigned char* p) {
+    return std::uint32_t{p[0]} | std::uint32_t{p[1]} << 8 | std::uint32_t{p[2]} << 16 | std::uint32_t{p[3]} << 24;
+}
+
+bool is_glb(const std::vector<unsigned char>& b) { return b.size() >= 4 && le32(b.data()) == kGlbMagic; }
+
+struct Glb {
+    std::string json;
+    std::uint32_t length = 0;  // the declared total length (bytes after it are ignored)
+};
+
+void check_bin_chunk(const std::vector<unsigned char>& b, std::uint32_t pos, std::uint32_t length, Scene& s) {
+    if (length - pos < 8) fail("GLB chunk 1", "truncated: " + std::to_string(length - pos) + " bytes, a chunk header needs 8");
+    const std::uint32_t size = le32(&b[pos]), type = le32(&b[pos + 4]);
+    if (type != kChunkBin) fail("GLB chunk 1", "chunk type 0x" + [&] { std::ostringstream o; o << std::hex << type; return o.str(); }() + " is not BIN");
+    if (size > length - pos - 8)
+        fail("GLB chunk 1", "bad chunk length " + std::to_string(size) + ": only " + std::to_string(length - pos - 8) +
+                                " bytes follow its header");
+    if (pos + 8 + size < length) s.notices.push_back("GLB: chunks after the BIN chunk ignored");
+}
+
+// tinygltf 2.7 does not check the BIN chunk's header against the file end, so
+// the whole container is checked here first.
+Glb check_glb(const std::vector<unsigned char>& b, Scene& s) {
+    if (b.size() < 12) fail("GLB header", "truncated: " + std::to_string(b.size()) + " bytes, the header needs 12");
+    const std::uint32_t version = le32(&b[4]), length = le32(&b[8]);
+    if (version != 2) fail("GLB header", "version " + std::to_string(version) + " is not supported (only 2)");
+    if (length > b.size())
+        fail("GLB header", "truncated: the header declares " + std::to_string(length) + " bytes, the file has " +
+                               std::to_string(b.size()));
+    if (length < b.size()) s.notices.push_back("GLB: " + plural(b.size() - length, "byte") + " after the declared length ignored");
+    if (length < 20) fail("GLB chunk 0", "truncated: no room for the JSON chunk header");
+    const std::uint32_t size = le32(&b[12]), type = le32(&b[16]);
+    if (type != kChunkJson) fail("GLB chunk 0", "the first chunk is not JSON");
+    if (size == 0 || size > length - 20)
+        fail("GLB chunk 0", "bad chunk length " + std::to_string(size) + ": " + std::to_string(length - 20) +
+                                " bytes follow its header");
+    if (20 + size < length) check_bin_chunk(b, 20 + size, length, s);
+    return Glb{std::string(b.begin() + 20, b.begin() + 20 + size), length};
+}
+
+// ---------------------------------------------------------------- buffer URIs
+
+// The only files tinygltf may open: canonical paths of the checked buffer URIs.
+using Allowed = std::set<std::string>;
+
+unsigned char from_hex(unsigned char c) {
+    if (c >= '0' && c <= '9') return static_cast<unsigned char>(c - '0');
+    if (c >= 'a' && c <= 'f') return static_cast<unsigned char>(c - 'a' + 10);
+    if (c >= 'A' && c <= 'F') return static_cast<unsigned char>(c - 'A' + 10);
+    return 0;
+}
+
+// Exactly tinygltf's (dlib's) decoding, so we check the name it will open.
+std::string url_decode(const std::string& s) {
+    std::string out;
+    for (size_t i = 0; i < s.size(); ++i) {
+        if (s[i] == '+') {
+            out += ' ';
+        } else if (s[i] == '%' && s.size() > i + 2) {
+            out += static_cast<char>(from_hex(static_cast<unsigned char>(s[i + 1])) << 4 |
+                                     from_hex(static_cast<unsigned char>(s[i + 2])));
+            i += 2;
+        } else {
+            out += s[i];
+        }
+    }
+    return out;
+}
+
+bool has_dotdot(const std::string& name) {
+    size_t start = 0;
+    while (start <= name.size()) {
+        const size_t end = std::min(name.find_first_of("/\\", start), name.size());
+        if (name.compare(start, end - start, "..") == 0 && end - start == 2) return true;
+        start = end + 1;
+    }
+    return false;
+}
+
+bool inside(const fs::path& p, const fs::path& root) {
+    const auto [r, q] = std::mismatch(root.begin(), root.end(), p.begin(), p.end());
+    return r == root.end() && q != p.end();
+}
+
+void check_uri(const std::string& uri, const std::string& element, const std::string& dir, Allowed& allowed) {
+    if (uri.rfind("data:", 0) == 0) return;
+    const std::string name = url_decode(uri);
+    if (name.empty()) fail(element, "empty uri");
+    if (name[0] == '/' || name[0] == '\\' || name.find(':') != std::string::npos)
+        fail(element, quoted(uri) + " is an absolute path or has a URI scheme; only relative paths inside the "
+                      "scene file's folder are read");
+    if (has_dotdot(name)) fail(element, quoted(uri) + " has a '..' component; only files inside the scene file's folder are read");
+    std::error_code ec;
+    const fs::path root = fs::weakly_canonical(dir, ec);
+    const fs::path full = fs::weakly_canonical(fs::path(dir) / name, ec);
+    if (ec || !inside(full, root))
+        fail(element, quoted(uri) + " resolves outside the scene file's folder (symbolic link?)");
+    allowed.insert(full.string());
+}
+
+void check_buffer(const nlohmann::json& b, const std::string& element, const std::string& dir, Allowed& allowed) {
+    if (!b.is_object()) return;  // tinygltf reports malformed structure
+    const auto len = b.find("byteLength");
+    if (len != b.end() && len->is_number() && !(len->get<double>() <= static_cast<double>(kMaxBufferBytes)))
+        fail(element + ".byteLength", len->dump() + " bytes exceeds the limit of 256 MiB");
+    const auto uri = b.find("uri");
+    if (uri != b.end() && uri->is_string()) check_uri(uri->get<std::string>(), element + ".uri", dir, allowed);
+}
+
+Allowed check_buffers(const std::string& json_text, const std::string& dir) {
+    nlohmann::json doc;
+    try {
+        doc = nlohmann::json::parse(json_text);
+    } catch (const nlohmann::json::exception& e) {
+        fail("JSON", one_line(e.what()));  // the same parser and message tinygltf would give
+    }
+    Allowed allowed;
+    const auto buffers = doc.is_object() ? doc.find("buffers") : doc.end();
+    if (buffers == doc.end() || !buffers->is_array()) return allowed;
+    for (size_t i = 0; i < buffers->size(); ++i) check_buffer((*buffers)[i], at("buffers", i), dir, allowed);
+    return allowed;
+}
+
+// ---------------------------------------------------------------- tinygltf
+
+std::string canonical_key(const std::string& path) {
+    std::error_code ec;
+    const fs::path p = fs::weakly_canonical(path, ec);
+    return ec ? std::string() : p.string();
+}
+
+bool fs_exists(const std::string& path, void* user) {
+    return static_cast<const Allowed*>(user)->count(canonical_key(path)) != 0;
+}
+
+// The default expands with wordexp(), i.e. runs shell expansion on names from the file.
+std::string fs_expand(const std::string& path, void*) { return path; }
+
+bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+    if (!fs_exists(path, user)) return *err = "refused: not a checked buffer file", false;
+    return read_bytes(path, kMaxBufferBytes, *out, *err);
+}
+
+bool fs_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    return *err = "the loader never writes", false;
+}
+
+bool ignore_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+    return true;
+}
+
+void add_lines(const std::string& text, Scene& s) {
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);)
+        if (!one_line(line).empty()) s.notices.push_back("tinygltf: " + one_line(line));
+}
+
+Model parse_model(const std::vector<unsigned char>& bytes, const std::optional<Glb>& glb, const std::string& dir,
+                  const Allowed& allowed, Scene& s) {
+    tinygltf::TinyGLTF loader;
+    loader.SetFsCallbacks({&fs_exists, &fs_expand, &fs_read, &fs_write, const_cast<Allowed*>(&allowed)});
+    loader.SetImageLoader(&ignore_image, nullptr);
+    Model m;
+    std::string err, warn;
+    const bool ok = glb ? loader.LoadBinaryFromMemory(&m, &err, &warn, bytes.data(), glb->length, dir)
+                        : loader.LoadASCIIFromString(&m, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
+                                                     static_cast<unsigned>(bytes.size()), dir);
+    add_lines(warn, s);
+    if (!ok) fail("tinygltf", err.empty() ? "loading failed without a message" : one_line(err));
+    add_lines(err, s);  // tinygltf reports some problems it tolerates as errors
+    return m;
+}
+
+// ---------------------------------------------------------------- node hierarchy
+
+int choose_scene(const Model& m, Scene& s) {
+    if (m.scenes.empty()) fail("scenes", "the file has no scene");
+    const int i = m.defaultScene < 0 ? 0 : m.defaultScene;
+    if (!valid(i, m.scenes.size()))
+        fail("scene", "default scene " + std::to_string(i) + " does not exist (" + plural(m.scenes.size(), "scene") + ")");
+    if (m.scenes.size() > 1)
+        s.notices.push_back("using scene " + std::to_string(i) + "; " + plural(m.scenes.size() - 1, "other scene") + " ignored");
+    return i;
+}
+
+void check_node_ref(const Model& m, int g, const std::string& element) {
+    if (!valid(g, m.nodes.size()))
+        fail(element, "node " + std::to_string(g) + " does not exist (" + plural(m.nodes.size(), "node") + ")");
+}
+
+// Depth-first pre-order (so "the first node with X" is the first in hierarchy
+// order), with an explicit stack so a deep chain cannot overflow the C++ stack.
+// Returns the glTF node index of each Scene node.
+std::vector<int> walk_scene(const Model& m, int si, Scene& s) {
+    const std::vector<int>& roots = m.scenes[static_cast<size_t>(si)].nodes;
+    std::vector<std::pair<int, int>> stack;  // glTF node, parent Scene node
+    for (size_t k = roots.size(); k-- > 0;) {
+        check_node_ref(m, roots[k], at(at("scenes", si) + ".nodes", k));
+        stack.emplace_back(roots[k], -1);
+    }
+    std::vector<char> seen(m.nodes.size(), 0);
+    std::vector<int> gl_of;
+    while (!stack.empty()) {
+        const auto [g, parent] = stack.back();
+        stack.pop_back();
+        if (seen[static_cast<size_t>(g)]) fail(at("nodes", g), "is reached twice in the hierarchy (cycle or shared child)");
+        seen[static_cast<size_t>(g)] = 1;
+        const tinygltf::Node& n = m.nodes[static_cast<size_t>(g)];
+        const int self = static_cast<int>(s.nodes.size());
+        s.nodes.push_back(Node{n.name, parent});
+        gl_of.push_back(g);
+        for (size_t k = n.children.size(); k-- > 0;) {
+            check_node_ref(m, n.children[k], at(at("nodes", g) + ".children", k));
+            stack.emplace_back(n.children[k], self);
+        }
+    }
+    if (gl_of.size() < m.nodes.size())
+        s.notices.push_back(plural(m.nodes.size() - gl_of.size(), "node") + " outside scene " + std::to_string(si) + " ignored");
+    return gl_of;
+}
+
+bool has_light(const tinygltf::Node& n) { return n.extensions.count("KHR_lights_punctual") != 0; }
+
+// Scene node indices of the first node with a mesh / camera / light, and how
+// many there are in all.
+struct Roles {
+    int mesh = -1, camera = -1, light = -1;
+    size_t meshes = 0, cameras = 0, lights = 0;
+};
+
+void take(int i, bool has, int& first, size_t& count) {
+    if (!has) return;
+    if (first < 0) first = i;
+    ++count;
+}
+
+Roles find_roles(const Model& m, const std::vector<int>& gl_of) {
+    Roles r;
+    for (size_t i = 0; i < gl_of.size(); ++i) {
+        const tinygltf::Node& n = m.nodes[static_cast<size_t>(gl_of[i])];
+        take(static_cast<int>(i), n.mesh >= 0, r.mesh, r.meshes);
+        take(static_cast<int>(i), n.camera >= 0, r.camera, r.cameras);
+        take(static_cast<int>(i), has_light(n), r.light, r.lights);
+    }
+    return r;
+}
+
+// ---------------------------------------------------------------- node transforms
+
+glm::dvec3 read3(const std::vector<double>& v, glm::dvec3 fallback, const std::string& element) {
+    if (v.empty()) return fallback;
+    if (v.size() != 3) fail(element, "needs 3 numbers, has " + std::to_string(v.size()));
+    const glm::dvec3 out(v[0], v[1], v[2]);
+    if (!finite(out)) fail(element, "is not finite " + vec(out));
+    return out;
+}
+
+glm::dquat read_rotation(const std::vector<double>& v, const std::string& element, Scene& s) {
+    if (v.empty()) return glm::dquat(1.0, 0.0, 0.0, 0.0);
+    if (v.size() != 4) fail(element, "needs 4 numbers, has " + std::to_string(v.size()));
+    const glm::dquat q(v[3], v[0], v[1], v[2]);  // glTF stores [x, y, z, w]
+    const double len = glm::length(q);
+    if (!std::isfinite(len) || len < 1e-6) fail(element, "is not a rotation quaternion (zero or not finite)");
+    if (std::abs(len - 1.0) > 1e-3) s.notices.push_back(element + ": quaternion of length " + num(len) + " normalised");
+    return q / len;
+}
+
+// What a node's scale may do. Scale is baked into the mesh on the mesh node
+// when it has no children. On other leaves (not the camera) nothing we use
+// depends on it (a point light sits at the origin, which scale does not
+// move), so it is dropped; anywhere else it would scale a rigid frame: error.
+enum class Scaling { bake, drop, refuse };
+
+bool is_rotation(const glm::dmat3& a) {
+    const glm::dmat3 e = glm::transpose(a) * a - glm::dmat3(1.0);
+    for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r)
+            if (std::abs(e[c][r]) > 1e-6) return false;
+    return glm::determinant(a) > 0;
+}
+
+// Returns the linear part to bake into the mesh (identity unless baking).
+glm::dmat3 from_matrix(const std::vector<double>& v, const std::string& element, Scaling rule, Node& out, Scene& s) {
+    if (v.size() != 16) fail(element, "needs 16 numbers, has " + std::to_string(v.size()));
+    if (!std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) fail(element, "is not finite");
+    const glm::dmat4 m = glm::make_mat4(v.data());  // both column-major
+    if (std::abs(m[0][3]) > 1e-9 || std::abs(m[1][3]) > 1e-9 || std::abs(m[2][3]) > 1e-9 || std::abs(m[3][3] - 1) > 1e-9)
+        fail(element, "is not affine (its last row is not 0 0 0 1)");
+    const glm::dmat3 a(m);
+    out.translation = glm::dvec3(m[3]);
+    if (is_rotation(a)) {
+        out.rotation = glm::normalize(glm::quat_cast(a));
+        return glm::dmat3(1.0);
+    }
+    if (rule == Scaling::bake && std::abs(glm::determinant(a)) > 1e-12) return a;  // all of it: rotation stays identity
+    if (rule == Scaling::drop) {
+        s.notices.push_back(element + ": not rigid; only its translation is kept (nothing rendered depends on it)");
+        return glm::dmat3(1.0);
+    }
+    fail(element, "is not rigid (orthonormal within 1e-6); only the mesh node without children may be scaled");
+}
+
+bool is_unit(glm::dvec3 scale) { return glm::all(glm::lessThanEqual(glm::abs(scale - 1.0), glm::dvec3(1e-6))); }
+
+glm::dmat3 from_trs(const tinygltf::Node& n, const std::string& el, Scaling rule, Node& out, Scene& s) {
+    out.rotation = read_rotation(n.rotation, el + ".rotation", s);
+    out.translation = read3(n.translation, glm::dvec3(0.0), el + ".translation");
+    const glm::dvec3 scale = read3(n.scale, glm::dvec3(1.0), el + ".scale");
+    if (is_unit(scale)) return glm::dmat3(1.0);
+    if (rule == Scaling::bake) {
+        if (scale.x * scale.y * scale.z == 0) fail(el + ".scale", "has a zero component " + vec(scale));
+        return glm::dmat3(glm::dvec3(scale.x, 0, 0), glm::dvec3(0, scale.y, 0), glm::dvec3(0, 0, scale.z));
+    }
+    if (rule == Scaling::drop) {
+        s.notices.push_back(el + " " + quoted(n.name) + ": scale " + vec(scale) + " ignored (nothing rendered depends on it)");
+        return glm::dmat3(1.0);
+    }
+    fail(el, "scale " + vec(scale) + " on node " + quoted(n.name) +
+                 ": only the mesh node, without children, may be scaled (frames are rigid)");
+}
+
+// Sets every Scene node's rigid transform; returns the mesh node's linear part
+// that is baked into the mesh.
+glm::dmat3 set_transforms(const Model& m, const std::vector<int>& gl_of, const Roles& roles, Scene& s) {
+    glm::dmat3 bake(1.0);
+    for (size_t i = 0; i < gl_of.size(); ++i) {
+        const tinygltf::Node& n = m.nodes[static_cast<size_t>(gl_of[i])];
+        const std::string el = at("nodes", gl_of[i]);
+        const int self = static_cast<int>(i);
+        const Scaling rule = !n.children.empty() || self == roles.camera ? Scaling::refuse
+                             : self == roles.mesh                        ? Scaling::bake
+                                                                         : Scaling::drop;
+        if (!n.matrix.empty() && !(n.rotation.empty() && n.scale.empty() && n.translation.empty()))
+            fail(el, "has both matrix and translation/rotation/scale");
+        const glm::dmat3 linear = n.matrix.empty() ? from_trs(n, el, rule, s.nodes[i], s)
+                                                   : from_matrix(n.matrix, el + ".matrix", rule, s.nodes[i], s);
+        if (self == roles.mesh) bake = linear;
+    }
+    return bake;
+}
+
+// ---------------------------------------------------------------- accessors
+
+// Where the elements of an accessor are, after checking every byte is inside
+// its buffer.
+struct Elements {
+    const unsigned char* base = nullptr;
+    size_t stride = 0, count = 0;
+    const unsigned char* operator[](size_t i) const { return base + i * stride; }
+};
+
+const tinygltf::Accessor& accessor(const Model& m, int a, const std::string& user) {
+    if (!valid(a, m.accessors.size()))
+        fail(user, "accessor " + std::to_string(a) + " does not exist (" + plural(m.accessors.size(), "accessor") + ")");
+    return m.accessors[static_cast<size_t>(a)];
+}
+
+const tinygltf::BufferView& buffer_view(const Model& m, int v) {
+    const std::string el = at("bufferViews", v);
+    const tinygltf::BufferView& view = m.bufferViews[static_cast<size_t>(v)];
+    if (!valid(view.buffer, m.buffers.size()))
+        fail(el + ".buffer", "buffer " + std::to_string(view.buffer) + " does not exist (" + plural(m.buffers.size(), "buffer") + ")");
+    const size_t have = m.buffers[static_cast<size_t>(view.buffer)].data.size();
+    if (view.byteOffset > have || view.byteLength > have - view.byteOffset)
+        fail(el, "byteOffset " + std::to_string(view.byteOffset) + " + byteLength " + std::to_string(view.byteLength) +
+                     " overruns buffers[" + std::to_string(view.buffer) + "] (" + plural(have, "byte") + ")");
+    return view;
+}
+
+Elements locate(const Model& m, int a, size_t elem_size) {
+    const tinygltf::Accessor& acc = m.accessors[static_cast<size_t>(a)];
+    const std::string el = at("accessors", a);
+    if (acc.sparse.isSparse) fail(el, "sparse accessors are not supported");
+    if (acc.bufferView < 0) fail(el, "has no bufferView (all-zero accessors are not supported)");
+    if (!valid(acc.bufferView, m.bufferViews.size()))
+        fail(el + ".bufferView", "bufferView " + std::to_string(acc.bufferView) + " does not exist (" +
+                                     plural(m.bufferViews.size(), "bufferView") + ")");
+    const tinygltf::BufferView& view = buffer_view(m, acc.bufferView);
+    const size_t stride = view.byteStride ? view.byteStride : elem_size;
+    if (stride < elem_size)
+        fail(at("bufferViews", acc.bufferView) + ".byteStride", "stride " + std::to_string(stride) + " is smaller than the " +
+                                                                    std::to_string(elem_size) + "-byte elements of " + el);
+    const size_t room = view.byteLength;
+    if (acc.count > 0 && (acc.byteOffset > room || elem_size > room - acc.byteOffset ||
+                          acc.count - 1 > (room - acc.byteOffset - elem_size) / stride))
+        fail(el, plural(acc.count, "element") + " of " + std::to_string(elem_size) + " bytes, stride " + std::to_string(stride) +
+                     ", from byteOffset " + std::to_string(acc.byteOffset) + " overrun bufferViews[" +
+                     std::to_string(acc.bufferView) + "] (" + plural(room, "byte") + ")");
+    const unsigned char* data = m.buffers[static_cast<size_t>(view.buffer)].data.data();
+    return Elements{data + view.byteOffset + acc.byteOffset, stride, acc.count};
+}
+
+std::string component_name(int c) {
+    switch (c) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE: return "BYTE";
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return "UNSIGNED_BYTE";
+        case TINYGLTF_COMPONENT_TYPE_SHORT: return "SHORT";
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return "UNSIGNED_SHORT";
+        case TINYGLTF_COMPONENT_TYPE_INT: return "INT";
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return "UNSIGNED_INT";
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: return "FLOAT";
+        case TINYGLTF_COMPONENT_TYPE_DOUBLE: return "DOUBLE";
+        default: return "component type " + std::to_string(c);
+    }
+}
+
+std::string type_name(int t) {
+    switch (t) {
+        case TINYGLTF_TYPE_SCALAR: return "SCALAR";
+        case TINYGLTF_TYPE_VEC2: return "VEC2";
+        case TINYGLTF_TYPE_VEC3: return "VEC3";
+        case TINYGLTF_TYPE_VEC4: return "VEC4";
+        case TINYGLTF_TYPE_MAT2: return "MAT2";
+        case TINYGLTF_TYPE_MAT3: return "MAT3";
+        case TINYGLTF_TYPE_MAT4: return "MAT4";
+        default: return "type " + std::to_string(t);
+    }
+}
+
+std::vector<glm::dvec3> read_vec3(const Model& m, int a, const std::string& user) {
+    const tinygltf::Accessor& acc = accessor(m, a, user);
+    const std::string el = at("accessors", a);
+    if (acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || acc.type != TINYGLTF_TYPE_VEC3)
+        fail(user, el + " must be FLOAT VEC3, not " + component_name(acc.componentType) + " " + type_name(acc.type));
+    const Elements e = locate(m, a, 3 * sizeof(float));
+    std::vector<glm::dvec3> out(e.count);
+    for (size_t i = 0; i < e.count; ++i) {
+        float f[3];
+        std::memcpy(f, e[i], sizeof f);  // may be unaligned
+        out[i] = glm::dvec3(f[0], f[1], f[2]);
+        if (!finite(out[i])) fail(user, el + " element " + std::to_string(i) + " is not finite " + vec(out[i]));
+    }
+    return out;
+}
+
+size_t index_size(int component_type) {
+    switch (component_type) {
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return 4;
+        default: return 0;
+    }
+}
+
+std::uint32_t load_index(const unsigned char* p, size_t size) {
+    std::uint32_t v = 0;
+    for (size_t b = 0; b < size; ++b) v |= std::uint32_t{p[b]} << (8 * b);
+    return v;
+}
+
+// Non-indexed primitives get 0, 1, 2, ...
+std::vector<std::uint32_t> read_indices(const Model& m, int a, size_t vertices, const std::string& user) {
+    std::vector<std::uint32_t> out;
+    if (a < 0) {
+        for (size_t i = 0; i < vertices; ++i) out.push_back(static_cast<std::uint32_t>(i));
+        return out;
+    }
+    const tinygltf::Accessor& acc = accessor(m, a, user);
+    const std::string el = at("accessors", a);
+    const size_t size = index_size(acc.componentType);
+    if (size == 0)
+        fail(user, el + " has component type " + component_name(acc.componentType) +
+                       "; indices must be UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+    if (acc.type != TINYGLTF_TYPE_SCALAR) fail(user, el + " must be SCALAR, not " + type_name(acc.type));
+    const Elements e = locate(m, a, size);
+    out.resize(e.count);
+    for (size_t i = 0; i < e.count; ++i) {
+        out[i] = load_index(e[i], size);
+        if (out[i] >= vertices)
+            fail(user, "index " + std::to_string(out[i]) + " out of range (" + plural(vertices, "vertex") + ")");
+    }
+    return out;
+}
+
+// ---------------------------------------------------------------- primitives
+
+void check_mode(int mode, const std::string& where) {
+    static const char* const names[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
+    if (mode >= 0 && mode <= 3)
+        fail(where, std::string("mode ") + names[mode] + " (" + std::to_string(mode) +
+                        ") is not supported: only TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN");
+    if (mode < 0 || mode > 6) fail(where, "mode " + std::to_string(mode) + " is not a glTF primitive mode");
+}
+
+// Orders as in the glTF spec (3.7.2.1), which keeps every triangle of a strip
+// or fan counter-clockwise when the first one is.
+std::vector<std::uint32_t> to_triangles(const std::vector<std::uint32_t>& v, int mode, const std::string& where) {
+    const size_t n = v.size();
+    if (mode == TINYGLTF_MODE_TRIANGLES) {
+        if (n % 3 != 0) fail(where, plural(n, "index") + " do not form whole triangles (not a multiple of 3)");
+        return v;
+    }
+    if (n == 1 || n == 2) fail(where, "a triangle strip or fan needs at least 3 indices, it has " + std::to_string(n));
+    std::vector<std::uint32_t> out;
+    for (size_t i = 0; i + 2 < n; ++i) {
+        if (mode == TINYGLTF_MODE_TRIANGLE_FAN)
+            out.insert(out.end(), {v[i + 1], v[i + 2], v[0]});
+        else if (i % 2 == 0)
+            out.insert(out.end(), {v[i], v[i + 1], v[i + 2]});
+        else
+            out.insert(out.end(), {v[i], v[i + 2], v[i + 1]});
+    }
+    return out;
+}
+
+// The merged primitives before baking and clean-up.
+struct RawMesh {
+    std::vector<glm::dvec3> positions, normals;
+    std::vector<char> smooth;  // 1 = the file gives no usable normal: compute one
+    std::vector<std::uint32_t> indices;
+    size_t primitives_without_normals = 0, zero_normals = 0;
+    std::set<std::string> ignored_attributes;
+    bool morph_targets = false;
+};
+
+// A normal this short is no direction (glTF normals are unit length).
+constexpr double kZeroNormal = 1e-6;
+
+void read_normals(const Model& m, const tinygltf::Primitive& p, size_t count, const std::string& where, RawMesh& r) {
+    const auto it = p.attributes.find("NORMAL");
+    if (it == p.attributes.end()) {
+        r.normals.insert(r.normals.end(), count, glm::dvec3(0.0));
+        r.smooth.insert(r.smooth.end(), count, 1);
+        ++r.primitives_without_normals;
+        return;
+    }
+    const std::vector<glm::dvec3> n = read_vec3(m, it->second, where + ".attributes.NORMAL");
+    if (n.size() != count)
+        fail(where + ".attributes.NORMAL", plural(n.size(), "normal") + " for " + plural(count, "position"));
+    for (const glm::dvec3& v : n) {
+        const bool zero = glm::length(v) < kZeroNormal;
+        r.normals.push_back(v);
+        r.smooth.push_back(zero ? 1 : 0);
+        r.zero_normals += zero;
+    }
+}
+
+void append_primitive(const Model& m, int mi, size_t k, RawMesh& r) {
+    const tinygltf::Primitive& p = m.meshes[static_cast<size_t>(mi)].primitives[k];
+    const std::string where = at(at("meshes", mi) + ".primitives", k);
+    check_mode(p.mode, where);
+    const auto pos = p.attributes.find("POSITION");
+    if (pos == p.attributes.end()) fail(where + ".attributes", "has no POSITION");
+    const std::vector<glm::dvec3> positions = read_vec3(m, pos->second, where + ".attributes.POSITION");
+    if (r.positions.size() + positions.size() > UINT32_MAX) fail(where, "too many vertices for 32-bit indices");
+    const auto base = static_cast<std::uint32_t>(r.positions.size());
+    for (std::uint32_t i : to_triangles(read_indices(m, p.indices, positions.size(), where + ".indices"), p.mode, where))
+        r.indices.push_back(base + i);
+    read_normals(m, p, positions.size(), where, r);
+    r.positions.insert(r.positions.end(), positions.begin(), positions.end());
+    for (const auto& attribute : p.attributes)
+        if (attribute.first != "POSITION" && attribute.first != "NORMAL") r.ignored_attributes.insert(attribute.first);
+    r.morph_targets |= !p.targets.empty();
+}
+
+// ---------------------------------------------------------------- mesh clean-up
+
+// Positions by a, normals by its inverse transpose (renormalised later).
+void bake(RawMesh& r, const glm::dmat3& a) {
+    if (a == glm::dmat3(1.0)) return;
+    const glm::dmat3 n = glm::inverseTranspose(a);
+    for (glm::dvec3& p : r.positions) p = a * p;
+    for (glm::dvec3& v : r.normals) v = n * v;
+    if (glm::determinant(a) < 0)  // a mirror: keep counter-clockwise = front
+        for (size_t t = 0; t + 2 < r.indices.size(); t += 3) std::swap(r.indices[t + 1], r.indices[t + 2]);
+}
+
+glm::dvec3 face_normal(const RawMesh& r, size_t t) {  // length = twice the area
+    const glm::dvec3& a = r.positions[r.indices[t]];
+    return glm::cross(r.positions[r.indices[t + 1]] - a, r.positions[r.indices[t + 2]] - a);
+}
+
+size_t drop_degenerate(RawMesh& r) {
+    glm::dvec3 lo(INFINITY), hi(-INFINITY);
+    for (std::uint32_t i : r.indices) lo = glm::min(lo, r.positions[i]), hi = glm::max(hi, r.positions[i]);
+    const double diag = r.indices.empty() ? 0.0 : glm::length(hi - lo);
+    // Relative to the mesh size: far below what the fixed-point core resolves.
+    const double eps = 1e-12 * diag * diag;
+    std::vector<std::uint32_t> kept;
+    for (size_t t = 0; t + 2 < r.indices.size(); t += 3)
+        if (glm::length(face_normal(r, t)) > eps) kept.insert(kept.end(), r.indices.begin() + t, r.indices.begin() + t + 3);
+    const size_t dropped = (r.indices.size() - kept.size()) / 3;
+    r.indices = std::move(kept);
+    return dropped;
+}
+
+// Area-weighted smooth normals where the file gives none; file normals are
+// renormalised (scale baking and float storage leave them off unit length).
+void finish_normals(RawMesh& r) {
+    std::vector<glm::dvec3> sum(r.positions.size(), glm::dvec3(0.0));
+    for (size_t t = 0; t + 2 < r.indices.size(); t += 3) {
+        const glm::dvec3 n = face_normal(r, t);
+        for (size_t c = 0; c < 3; ++c) sum[r.indices[t + c]] += n;
+    }
+    for (size_t v = 0; v < r.positions.size(); ++v) {
+        const glm::dvec3 n = r.smooth[v] ? sum[v] : r.normals[v];
+        const double len = glm::length(n);
+        // Zero only for a vertex no triangle uses (or whose faces cancel): any
+        // unit normal will do.
+        r.normals[v] = len > 0 ? n / len : glm::dvec3(0.0, 0.0, 1.0);
+    }
+}
+
+void note_mesh(const RawMesh& r, const std::string& el, size_t dropped, Scene& s) {
+    if (r.primitives_without_normals)
+        s.notices.push_back(el + ": " + plural(r.primitives_without_normals, "primitive") +
+                            " without NORMAL: computed smooth area-weighted normals");
+    if (r.zero_normals)
+        s.notices.push_back(el + ": " + plural(r.zero_normals, "zero-length normal") + " replaced by computed smooth normals");
+    if (dropped) s.notices.push_back(el + ": dropped " + plural(dropped, "degenerate (zero-area) triangle"));
+    if (!r.ignored_attributes.empty())
+        s.notices.push_back(el + ": ignored vertex attributes: " +
+                            join({r.ignored_attributes.begin(), r.ignored_attributes.end()}, ", "));
+    if (r.morph_targets) s.notices.push_back(el + ": morph targets ignored");
+}
+
+void load_mesh(const Model& m, int mi, const glm::dmat3& linear, Scene& s) {
+    const std::string el = at("meshes", mi);
+    const tinygltf::Mesh& mesh = m.meshes[static_cast<size_t>(mi)];
+    if (mesh.primitives.empty()) fail(el, "has no primitives");
+    RawMesh r;
+    for (size_t k = 0; k < mesh.primitives.size(); ++k) append_primitive(m, mi, k, r);
+    bake(r, linear);
+    const size_t dropped = drop_degenerate(r);
+    if (r.indices.empty())
+        fail(el, dropped ? "no triangles left after dropping " + plural(dropped, "degenerate triangle") : "has no triangles");
+    finish_normals(r);
+    note_mesh(r, el, dropped, s);
+    s.mesh = Mesh{std::move(r.positions), std::move(r.normals), std::move(r.indices)};
+}
+
+void choose_mesh(const Model& m, const std::vector<int>& gl_of, const Roles& roles, int si, Scene& s) {
+    if (roles.mesh < 0) fail(at("scenes", si), "no node of the scene has a mesh");
+    const int g = gl_of[static_cast<size_t>(roles.mesh)];
+    const tinygltf::Node& n = m.nodes[static_cast<size_t>(g)];
+    if (!valid(n.mesh, m.meshes.size()))
+        fail(at("nodes", g) + ".mesh", "mesh " + std::to_string(n.mesh) + " does not exist (" + plural(m.meshes.size(), "mesh") + ")");
+    if (roles.meshes > 1 || m.meshes.size() > 1)
+        s.notices.push_back("using meshes[" + std::to_string(n.mesh) + "] " + quoted(m.meshes[static_cast<size_t>(n.mesh)].name) +
+                            " of node " + quoted(n.name) + "; " + plural(roles.meshes - 1, "other mesh node") +
+                            " ignored (the file has " + plural(m.meshes.size(), "mesh") + ")");
+    s.mesh_node = roles.mesh;
+}
+
+// ---------------------------------------------------------------- material
+
+double phong_number(const tinygltf::Value& phong, const char* key, double fallback, const std::string& el) {
+    if (!phong.Has(key)) return fallback;
+    const tinygltf::Value& v = phong.Get(key);
+    if (!v.IsNumber()) fail(el + "." + key, "is not a number");
+    return v.GetNumberAsDouble();
+}
+
+glm::dvec3 phong_color(const tinygltf::Value& phong, const char* key, glm::dvec3 fallback, const std::string& el) {
+    if (!phong.Has(key)) return fallback;
+    const tinygltf::Value& v = phong.Get(key);
+    const std::string field = el + "." + key;
+    if (!v.IsArray() || v.ArrayLen() != 3) fail(field, "is not an array of 3 numbers");
+    glm::dvec3 c;
+    for (int i = 0; i < 3; ++i) {
+        if (!v.Get(i).IsNumber()) fail(field, "is not an array of 3 numbers");
+        c[i] = v.Get(i).GetNumberAsDouble();
+    }
+    if (!non_negative(c)) fail(field, "colour " + vec(c) + " must be finite and >= 0");
+    return c;
+}
+
+void check_coefficient(double k, const std::string& field) {
+    if (!std::isfinite(k) || k < 0) fail(field, num(k) + " must be finite and >= 0");
+}
+
+void read_phong(const tinygltf::Value& phong, const std::string& el, Material& out, Scene& s) {
+    if (!phong.IsObject()) fail(el, "is not an object");
+    out.ka = phong_number(phong, "ka", out.ka, el);
+    out.kd = phong_number(phong, "kd", out.kd, el);
+    out.ks = phong_number(phong, "ks", out.ks, el);
+    out.shininess = phong_number(phong, "shininess", out.shininess, el);
+    check_coefficient(out.ka, el + ".ka");
+    check_coefficient(out.kd, el + ".kd");
+    check_coefficient(out.ks, el + ".ks");
+    if (!(out.shininess >= 1 && out.shininess <= 10000)) fail(el + ".shininess", num(out.shininess) + " is not in [1, 10000]");
+    out.Ca = phong_color(phong, "ambient", out.Ca, el);
+    out.Cs = phong_color(phong, "specular", out.Cs, el);
+    static const std::set<std::string> known = {"ka", "kd", "ks", "shininess", "ambient", "specular"};
+    for (const std::string& key : phong.Keys())
+        if (!known.count(key)) s.notices.push_back(el + "." + key + ": unknown field ignored");
+}
+
+glm::dvec3 base_color(const tinygltf::Material& mat, const std::string& el) {
+    const std::vector<double>& f = mat.pbrMetallicRoughness.baseColorFactor;
+    const std::string field = el + ".pbrMetallicRoughness.baseColorFactor";
+    if (f.empty()) return glm::dvec3(1.0);
+    if (f.size() != 4) fail(field, "needs 4 numbers, has " + std::to_string(f.size()));
+    const glm::dvec3 c(f[0], f[1], f[2]);
+    if (!non_negative(c)) fail(field, "colour " + vec(c) + " must be finite and >= 0");
+    return c;
+}
+
+bool has_texture(const tinygltf::Material& mat) {
+    return mat.pbrMetallicRoughness.baseColorTexture.index >= 0 ||
+           mat.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0 || mat.normalTexture.index >= 0 ||
+           mat.occlusionTexture.index >= 0 || mat.emissiveTexture.index >= 0;
+}
+
+void note_material(const tinygltf::Material& mat, const std::string& el, Scene& s) {
+    std::vector<std::string> parts;
+    if (has_texture(mat)) parts.push_back("textures");
+    if (mat.alphaMode != "OPAQUE") parts.push_back("alphaMode " + mat.alphaMode);
+    if (std::any_of(mat.emissiveFactor.begin(), mat.emissiveFactor.end(), [](double e) { return e != 0; }))
+        parts.push_back("emissiveFactor");
+    for (const auto& ext : mat.extensions) parts.push_back("extension " + ext.first);
+    if (!parts.empty()) s.notices.push_back(el + ": ignored " + join(parts, ", "));
+}
+
+void note_other_materials(const tinygltf::Mesh& mesh, const std::string& el, Scene& s) {
+    const int first = mesh.primitives[0].material;
+    const size_t others = static_cast<size_t>(std::count_if(mesh.primitives.begin(), mesh.primitives.end(),
+                                                            [&](const tinygltf::Primitive& p) { return p.material != first; }));
+    if (others) s.notices.push_back(el + ": " + plural(others, "primitive") + " with another material drawn with that of primitive 0");
+}
+
+void set_material(const Model& m, int mi, Scene& s) {
+    const tinygltf::Mesh& mesh = m.meshes[static_cast<size_t>(mi)];
+    const std::string prim = at(at("meshes", mi) + ".primitives", 0);
+    note_other_materials(mesh, at("meshes", mi), s);
+    Material out;  // the seed's Phong defaults
+    const int i = mesh.primitives[0].material;
+    if (i < 0) {
+        out.Ca = out.Cd = glm::dvec3(1.0);
+        s.notices.push_back(prim + " has no material: glTF's default (white), the seed's Phong coefficients");
+    } else {
+        if (!valid(i, m.materials.size()))
+            fail(prim + ".material", "material " + std::to_string(i) + " does not exist (" + plural(m.materials.size(), "material") + ")");
+        const tinygltf::Material& mat = m.materials[static_cast<size_t>(i)];
+        const std::string el = at("materials", i);
+        out.Cd = base_color(mat, el);
+        if (mat.extras.IsObject() && mat.extras.Has("phong")) {
+            read_phong(mat.extras.Get("phong"), el + ".extras.phong", out, s);
+        } else {
+            out.Ca = out.Cd;
+            s.notices.push_back(el + ": no extras.phong: the seed's Phong coefficients, ambient colour = base colour");
+        }
+        note_material(mat, el, s);
+    }
+    s.material = out;
+}
+
+// ---------------------------------------------------------------- camera
+
+// Frames the mesh's bounding sphere (about its bounding-box centre, in the
+// scene frame) in a vertical field of view of 0.5 rad with 10% margin; wider
+// than tall renders (the usual case) then fit horizontally too.
+void default_camera(Scene& s) {
+    const glm::dmat4 to_scene = node_to_scene(s, s.mesh_node);
+    glm::dvec3 lo(INFINITY), hi(-INFINITY);
+    for (std::uint32_t i : s.mesh.indices) {
+        const glm::dvec3 p(to_scene * glm::dvec4(s.mesh.positions[i], 1.0));
+        lo = glm::min(lo, p), hi = glm::max(hi, p);
+    }
+    const glm::dvec3 centre = (lo + hi) * 0.5;
+    double radius = 0;
+    for (std::uint32_t i : s.mesh.indices)
+        radius = std::max(radius, glm::distance(centre, glm::dvec3(to_scene * glm::dvec4(s.mesh.positions[i], 1.0))));
+    const double yfov = 0.5;
+    const double distance = 1.1 * radius / std::sin(yfov / 2);
+    Node cam;
+    cam.name = "camera";
+    cam.translation = centre + glm::dvec3(0.0, 0.0, distance);
+    s.nodes.push_back(cam);
+    s.camera = Camera{static_cast<int>(s.nodes.size()) - 1, yfov, 0.5 * (distance - radius)};
+    s.notices.push_back("no camera: using a default camera framing the mesh");
+}
+
+void set_camera(const Model& m, const std::vector<int>& gl_of, const Roles& roles, Scene& s) {
+    if (roles.camera < 0) return default_camera(s);
+    const int g = gl_of[static_cast<size_t>(roles.camera)];
+    const tinygltf::Node& n = m.nodes[static_cast<size_t>(g)];
+    if (!valid(n.camera, m.cameras.size()))
+        fail(at("nodes", g) + ".camera", "camera " + std::to_string(n.camera) + " does not exist (" + plural(m.cameras.size(), "camera") + ")");
+    const tinygltf::Camera& cam = m.cameras[static_cast<size_t>(n.camera)];
+    const std::string el = at("cameras", n.camera);
+    if (cam.type == "orthographic")
+        fail(el, "orthographic camera (node " + quoted(n.name) + ") is not supported: perspective only");
+    if (cam.type != "perspective") fail(el + ".type", quoted(cam.type) + " is not supported: perspective only");
+    const double yfov = cam.perspective.yfov, znear = cam.perspective.znear;
+    if (!(yfov > 0 && yfov < M_PI)) fail(el + ".perspective.yfov", num(yfov) + " is not in (0, pi) radians");
+    if (!(znear > 0 && std::isfinite(znear))) fail(el + ".perspective.znear", num(znear) + " must be finite and > 0");
+    s.camera = Camera{roles.camera, yfov, znear};
+    if (roles.cameras > 1 || m.cameras.size() > 1)
+        s.notices.push_back("using " + el + " of node " + quoted(n.name) + "; " + plural(roles.cameras - 1, "other camera node") +
+                            " ignored (the file has " + plural(m.cameras.size(), "camera") + ")");
+}
+
+// ---------------------------------------------------------------- light
+
+int light_index(const Model& m, int g) {
+    const std::string el = at("nodes", g) + ".extensions.KHR_lights_punctual";
+    const tinygltf::Value& v = m.nodes[static_cast<size_t>(g)].extensions.at("KHR_lights_punctual");
+    if (!v.IsObject() || !v.Has("light") || !v.Get("light").IsInt()) fail(el, "has no integer \"light\"");
+    const int i = v.Get("light").Get<int>();
+    if (!valid(i, m.lights.size()))
+        fail(el + ".light", "light " + std::to_string(i) + " does not exist (" + plural(m.lights.size(), "light") + ")");
+    return i;
+}
+
+void default_light(Scene& s) {
+    Node n;
+    n.name = "light";
+    n.translation = glm::dvec3(0.0, 30.0, 0.0);
+    s.nodes.push_back(n);
+    s.light = Light{static_cast<int>(s.nodes.size()) - 1, glm::dvec3(1.0)};
+    s.notices.push_back("no light: using the seed's light at (0,30,0) in the scene frame");
+}
+
+// Spot and directional lights become point lights at their node's origin (a
+// notice, not an error): exporters put the lamp object there, so it is the
+// best point approximation and files from e.g. Blender stay loadable.
+void set_light(const Model& m, const std::vector<int>& gl_of, const Roles& roles, Scene& s) {
+    if (roles.light < 0) return default_light(s);
+    const int g = gl_of[static_cast<size_t>(roles.light)];
+    const int li = light_index(m, g);
+    const tinygltf::Light& light = m.lights[static_cast<size_t>(li)];
+    const std::string el = at("extensions.KHR_lights_punctual.lights", li);
+    const std::string& node = m.nodes[static_cast<size_t>(g)].name;
+    if (light.type == "spot" || light.type == "directional")
+        s.notices.push_back(el + ": " + light.type + " light treated as a point light at the origin of node " + quoted(node));
+    else if (light.type != "point")
+        fail(el + ".type", quoted(light.type) + " is not a KHR_lights_punctual light type");
+    const glm::dvec3 color = read3(light.color, glm::dvec3(1.0), el + ".color");
+    if (!non_negative(color)) fail(el + ".color", "colour " + vec(color) + " must be >= 0");
+    if (!(light.intensity > 0 && std::isfinite(light.intensity)))
+        fail(el + ".intensity", num(light.intensity) + " must be finite and > 0");
+    s.light = Light{roles.light, color * light.intensity};
+    if (roles.lights > 1 || m.lights.size() > 1)
+        s.notices.push_back("using " + el + " of node " + quoted(node) + "; " + plural(roles.lights - 1, "other light node") +
+                            " ignored (the file has " + plural(m.lights.size(), "light") + ")");
+}
+
+// ---------------------------------------------------------------- the rest
+
+void note_ignored(const Model& m, Scene& s) {
+    std::vector<std::string> parts;
+    const auto count = [&](size_t n, const char* word) {
+        if (n) parts.push_back(plural(n, word));
+    };
+    count(m.textures.size(), "texture");
+    count(m.images.size(), "image");
+    count(m.samplers.size(), "sampler");
+    count(m.skins.size(), "skin");
+    count(m.animations.size(), "animation");
+    for (const std::string& ext : m.extensionsUsed)
+        if (ext != "KHR_lights_punctual") parts.push_back("extension " + ext);
+    if (!parts.empty()) s.notices.push_back("ignored: " + join(parts, ", "));
+    for (const std::string& ext : m.extensionsRequired)
+        if (ext != "KHR_lights_punctual")
+            s.notices.push_back("extension " + ext + " is required by the file but not supported; the scene may be incomplete");
+}
+
+void build_scene(const Model& m, Scene& s) {
+    const int si = choose_scene(m, s);
+    const std::vector<int> gl_of = walk_scene(m, si, s);
+    const Roles roles = find_roles(m, gl_of);
+    choose_mesh(m, gl_of, roles, si, s);
+    const glm::dmat3 linear = set_transforms(m, gl_of, roles, s);
+    const int mi = m.nodes[static_cast<size_t>(gl_of[static_cast<size_t>(roles.mesh)])].mesh;
+    load_mesh(m, mi, linear, s);
+    set_material(m, mi, s);
+    set_camera(m, gl_of, roles, s);
+    set_light(m, gl_of, roles, s);
+    note_ignored(m, s);
+}
+
+Scene load(const std::string& path) {
+    Scene s;
+    std::vector<unsigned char> bytes;
+    std::string why;
+    if (!read_bytes(path, kMaxFileBytes, bytes, why)) fail("file", why);
+    if (bytes.empty()) fail("file", "empty file (0 bytes)");
+    std::optional<Glb> glb;
+    if (is_glb(bytes))
+        glb = check_glb(bytes, s);
+    else if (fs::path(path).extension() == ".glb")
+        fail("GLB header", "bad magic: not a binary glTF file");
+    const std::string dir = folder_of(path);
+    const Allowed allowed = check_buffers(glb ? glb->json : std::string(bytes.begin(), bytes.end()), dir);
+    build_scene(parse_model(bytes, glb, dir, allowed, s), s);
+    return s;
+}
+
+}  // namespace
+
+SceneError::SceneError(const std::string& path, const std::string& element, const std::string& problem)
+    : std::runtime_error(one_line(path) + ": " + one_line(element) + ": " + one_line(problem)),
+      path_(path),
+      element_(element),
+      problem_(problem) {}
+
+Scene load_gltf_scene(const std::string& path) {
+    try {
+        return load(path);
+    } catch (const Bad& b) {
+        throw SceneError(path, b.element, b.problem);
+    }
+}
+
+}  // namespace qr::host

@@ -1,0 +1,36 @@
+// Loading a glTF 2.0 file (.gltf or .glb) into a qr::host::Scene.
+#pragma once
+#include "scene.h"
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace qr::host {
+
+// A file the loader refuses. what() is one line: "<path>: <element>: <problem>",
+// e.g. "assets/x.gltf: meshes[0].primitives[1].indices: index 70000 out of
+// range (2503 vertices)". <element> is a glTF JSON path ("file", "GLB header",
+// "JSON" and "tinygltf" for problems found before the glTF structure exists).
+class SceneError : public std::runtime_error {
+public:
+    SceneError(const std::string& path, const std::string& element, const std::string& problem);
+    const std::string& path() const noexcept { return path_; }
+    const std::string& element() const noexcept { return element_; }
+    const std::string& problem() const noexcept { return problem_; }
+
+private:
+    std::string path_, element_, problem_;
+};
+
+// Largest buffer the loader accepts (declared byteLength, external .bin).
+constexpr std::uint64_t kMaxBufferBytes = std::uint64_t{256} << 20;
+
+// Reads the default scene (or scene 0) of a .gltf/.glb file. Exactly one mesh
+// (the first node with a mesh, all primitives merged), the first perspective
+// camera and the first KHR_lights_punctual light; defaults for what is missing
+// and everything ignored or defaulted are reported in Scene::notices.
+// Throws SceneError for anything it cannot render faithfully.
+Scene load_gltf_scene(const std::string& path);
+
+}  // namespace qr::host

@@ -1,0 +1,57 @@
+#include "pow_table_gen.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace qr::host {
+namespace {
+
+constexpr double kOne = static_cast<double>(kPowOne);
+
+PowTableData build(double s, int step_shift) {
+    PowTableData t;
+    t.step_shift = static_cast<uint8_t>(step_shift);
+    t.exponent = static_cast<uint16_t>(std::lround(s));
+    const double step = std::ldexp(1.0, step_shift) / kOne;  // in u = 1 - x
+    // Entries until x^s is below a quarter level, plus one zero-ish end point.
+    for (int i = 0;; ++i) {
+        const double u = i * step;
+        const double v = u >= 1.0 ? 0.0 : std::pow(1.0 - u, s);
+        t.values.push_back(static_cast<uint32_t>(std::lround(v * 65536.0)));
+        if (v * 255.0 < 0.25 || u >= 1.0) break;
+        if (t.values.size() > 65535) throw std::runtime_error("pow table: exponent too large");
+    }
+    t.values.push_back(0);  // the last interval interpolates towards 0
+    return t;
+}
+
+}  // namespace
+
+double pow_table_max_error(const PowTable& t, double s) {
+    double worst = 0;
+    for (uint32_t x = 0; x <= kPowOne; ++x) {
+        const double exact = std::pow(x / kOne, s);
+        const double got = pow_lookup(t, static_cast<int32_t>(x)) / 65536.0;
+        const double e = std::fabs(got - exact) * 255.0;
+        if (e > worst) worst = e;
+    }
+    return worst;
+}
+
+PowTableData make_pow_table(double s, double max_error_levels) {
+    if (!(s >= 1.0 && s <= 10000.0)) throw std::runtime_error("pow table: shininess " + std::to_string(s) + " outside [1, 10000]");
+    // Linear interpolation error is about h^2 s^2 / 8: start one step coarser
+    // than that bound allows and refine until the exhaustive check passes.
+    const double h = std::sqrt(8.0 * max_error_levels / 255.0) / s;
+    int shift = static_cast<int>(std::floor(std::log2(h * kOne))) + 1;
+    if (shift > 19) shift = 19;
+    for (; shift >= 1; --shift) {
+        PowTableData t = build(s, shift);
+        t.max_error_levels = pow_table_max_error(t.view(), s);
+        if (t.max_error_levels <= max_error_levels) return t;
+    }
+    throw std::runtime_error("pow table: no step meets the error bound for s = " + std::to_string(s));
+}
+
+}  // namespace qr::host

@@ -1,0 +1,67 @@
+// The scene as the host reads it from glTF, in double precision.
+// Loader (gltf_scene.cpp) fills it; the float reference renders it directly;
+// convert.cpp turns it into the integer core's qr::FixedScene.
+#pragma once
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace qr::host {
+
+// A node of the scene graph: a rigid transform (rotation, translation) to its
+// parent. Frames are rigid; glTF scale is only accepted on the mesh node and is
+// baked into the mesh (see gltf_scene.cpp).
+struct Node {
+    std::string name;
+    int parent = -1;                          // index into Scene::nodes, -1 = scene root
+    glm::dquat rotation{1.0, 0.0, 0.0, 0.0};  // w, x, y, z
+    glm::dvec3 translation{0.0};
+};
+
+struct Mesh {
+    std::vector<glm::dvec3> positions;  // in the mesh node's frame (object frame)
+    std::vector<glm::dvec3> normals;    // unit length, one per position
+    std::vector<uint32_t> indices;      // 3 per triangle, counter-clockwise = front
+};
+
+// The seed's Phong material: I = LC * (Ka*Ca + Kd*Cd*max(N.L,0) + Ks*Cs*max(R.V,0)^s)
+struct Material {
+    glm::dvec3 Ca{1.0}, Cd{0.8, 0.8, 0.8}, Cs{1.0};
+    double ka = 0.1, kd = 0.6, ks = 0.3;
+    double shininess = 100.0;
+};
+
+struct Camera {
+    int node = -1;        // the camera looks down -Z of this node's frame, +Y up (glTF)
+    double yfov = 0.7;    // radians
+    double znear = 0.1;   // near clipping plane distance (> 0)
+};
+
+struct Light {
+    int node = -1;        // point light at the origin of this node's frame
+    glm::dvec3 color{1.0};  // LC, may exceed 1 (clamped at the store)
+};
+
+struct Scene {
+    std::vector<Node> nodes;
+    Mesh mesh;
+    int mesh_node = -1;
+    Material material;
+    Camera camera;
+    Light light;
+    std::vector<std::string> notices;  // warnings and defaults applied while loading
+};
+
+// World (scene-frame) transform of a node: p_scene = M * p_node, M composed
+// up the parent chain. node == -1 is the scene frame itself (identity).
+// Throws std::out_of_range for a bad index, std::invalid_argument for a cycle.
+glm::dmat4 node_to_scene(const Scene& s, int node);
+
+// A point / direction given in node from_node's frame, expressed in to_node's
+// frame (-1 = scene frame). Uses the exact rigid inverse, not a 4x4 inverse.
+glm::dvec3 express_point(const Scene& s, int from_node, int to_node, glm::dvec3 p);
+glm::dvec3 express_direction(const Scene& s, int from_node, int to_node, glm::dvec3 d);
+
+}  // namespace qr::host

@@ -1,0 +1,31 @@
+#include "simulate.h"
+
+#include <glm/gtc/quaternion.hpp>
+
+namespace qr::host {
+
+SimFrame simulate(const ConvertedScene& scene, Shading shading, PixelFormat format, int width, int height) {
+    switch (format) {
+        case PixelFormat::rgb565: return simulate_rgb565(scene, shading, width, height);
+        case PixelFormat::gray4: return simulate_gray4(scene, shading, width, height);
+        case PixelFormat::rgb888: break;
+    }
+    return simulate_rgb888(scene, shading, width, height);
+}
+
+void apply_pose(Scene& s, const Pose& p) {
+    Node& mesh = s.nodes[s.mesh_node];
+    const glm::dvec3 r = glm::radians(p.rotate_deg);
+    const glm::dquat q = glm::angleAxis(r.z, glm::dvec3(0, 0, 1)) * glm::angleAxis(r.y, glm::dvec3(0, 1, 0)) *
+                         glm::angleAxis(r.x, glm::dvec3(1, 0, 0));
+    mesh.rotation = glm::normalize(q * mesh.rotation);
+    mesh.translation += p.move;
+    if (p.set_light) {
+        // The light node's translation that puts its origin at p.light in the scene frame.
+        Node& light = s.nodes[s.light.node];
+        const glm::dmat4 parent = light.parent >= 0 ? node_to_scene(s, light.parent) : glm::dmat4(1.0);
+        light.translation = glm::dvec3(glm::inverse(parent) * glm::dvec4(p.light, 1.0));
+    }
+}
+
+}  // namespace qr::host
