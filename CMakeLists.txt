@@ -28,9 +28,20 @@ endif()
 add_subdirectory(firmware)
 add_subdirectory(shaders_cpp)
 
+if(QR_BARE_METAL)
+  # Boards, startup code and the QEMU tests of the cross builds (docs/firmware.md).
+  enable_testing()
+  add_subdirectory(firmware/boards)
+endif()
+
 if(NOT QR_BARE_METAL)
   enable_testing()
-  add_subdirectory(host)
-  add_subdirectory(tools)
-  add_subdirectory(tests)
+  # QR_PANEL_ONLY (linux-armhf/linux-arm64 presets): cross builds of
+  # qraster-panel and its tests only, without the host's glTF/PNG libraries.
+  if(NOT QR_PANEL_ONLY)
+    add_subdirectory(host)
+    add_subdirectory(tools)
+    add_subdirectory(tests)
+  endif()
+  add_subdirectory(firmware/boards/linux)
 endif()

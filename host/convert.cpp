@@ -17,6 +17,14 @@ std::string num(double v) {
     return b;
 }
 
+int64_t to_mu64(double v, int mfrac, const std::string& element) {
+    const double q = std::ldexp(v, mfrac);
+    if (!std::isfinite(q) || std::fabs(q) >= std::ldexp(1.0, 45))
+        fail(element, "length " + num(v) + " does not fit the frames' fixed-point range (|x| < " +
+                          num(std::ldexp(1.0, 45 - mfrac)) + " at this scale)");
+    return std::llround(q);
+}
+
 int32_t to_lu(double v, int frac, const std::string& element) {
     const double q = std::ldexp(v, frac);
     if (!std::isfinite(q) || std::fabs(q) >= std::ldexp(1.0, 30))
@@ -57,8 +65,9 @@ RigidTransform to_fixed_transform(const glm::dquat& rotation, const glm::dvec3& 
     RigidTransform t{};
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) t.rotation.m[r][c] = to_q30(m[c][r]);  // glm is column-major
-    t.translation = {to_lu(translation.x, length_frac, "translation.x"), to_lu(translation.y, length_frac, "translation.y"),
-                     to_lu(translation.z, length_frac, "translation.z")};
+    const int mfrac = length_frac + kMeshFineBits;
+    t.translation = {to_mu64(translation.x, mfrac, "translation.x"), to_mu64(translation.y, mfrac, "translation.y"),
+                     to_mu64(translation.z, mfrac, "translation.z")};
     return t;
 }
 
@@ -79,11 +88,12 @@ std::unique_ptr<ConvertedScene> convert_scene(const Scene& s) {
     FixedScene& f = out->fixed;
     f.length_frac = static_cast<int8_t>(frac);
 
+    const int mfrac = frac + kMeshFineBits;  // mesh positions are MU
     out->positions.reserve(mesh.positions.size());
     for (const auto& p : mesh.positions)
-        out->positions.push_back({static_cast<int16_t>(std::lround(std::ldexp(p.x, frac))),
-                                  static_cast<int16_t>(std::lround(std::ldexp(p.y, frac))),
-                                  static_cast<int16_t>(std::lround(std::ldexp(p.z, frac)))});
+        out->positions.push_back({static_cast<int32_t>(std::lround(std::ldexp(p.x, mfrac))),
+                                  static_cast<int32_t>(std::lround(std::ldexp(p.y, mfrac))),
+                                  static_cast<int32_t>(std::lround(std::ldexp(p.z, mfrac)))});
     for (const auto& n : mesh.normals) {
         const glm::dvec3 u = glm::normalize(n);
         out->normals.push_back({static_cast<int16_t>(std::lround(u.x * 16384.0)), static_cast<int16_t>(std::lround(u.y * 16384.0)),
@@ -100,8 +110,9 @@ std::unique_ptr<ConvertedScene> convert_scene(const Scene& s) {
     const glm::dvec3 centre = (lo + hi) * 0.5;
     double radius = 0;
     for (const auto& p : mesh.positions) radius = std::max(radius, glm::length(p - centre));
-    f.bound_centre = {to_lu(centre.x, frac, "mesh bounds"), to_lu(centre.y, frac, "mesh bounds"), to_lu(centre.z, frac, "mesh bounds")};
-    f.bound_radius = to_lu(radius, frac, "mesh bounds") + 2;
+    f.bound_centre = {to_lu(centre.x, mfrac, "mesh bounds"), to_lu(centre.y, mfrac, "mesh bounds"),
+                      to_lu(centre.z, mfrac, "mesh bounds")};
+    f.bound_radius = to_lu(radius, mfrac, "mesh bounds") + 2;
 
     // Material, with the light colour folded in.
     const Material& m = s.material;
@@ -126,7 +137,7 @@ std::unique_ptr<ConvertedScene> convert_scene(const Scene& s) {
     const double t = std::tan(s.camera.yfov / 2);
     if (!(s.camera.yfov > 1e-4 && s.camera.yfov < 3.1)) fail("camera.yfov", num(s.camera.yfov) + " rad outside (1e-4, 3.1)");
     f.inv_tan_half_fov_q16 = static_cast<uint32_t>(std::lround(65536.0 / t));
-    f.znear = to_lu(s.camera.znear, frac, "camera.znear");
+    f.znear = to_lu(s.camera.znear, mfrac, "camera.znear");
     if (f.znear < 1) fail("camera.znear", num(s.camera.znear) + " is below one length unit at this scale");
 
     // Frames: only what the render needs, parents first.
@@ -154,10 +165,11 @@ std::unique_ptr<ConvertedScene> convert_scene(const Scene& s) {
     const glm::dmat4 to_obj = glm::inverse(node_to_scene(s, s.mesh_node));
     const glm::dvec3 light = glm::dvec3(to_obj * node_to_scene(s, s.light.node) * glm::dvec4(0, 0, 0, 1));
     const glm::dvec3 eye = glm::dvec3(to_obj * node_to_scene(s, s.camera.node) * glm::dvec4(0, 0, 0, 1));
-    for (int c = 0; c < 3; ++c) {
-        to_lu(light[c] * 2.0, frac, "light position in the object frame");
-        to_lu(eye[c] * 2.0, frac, "camera position in the object frame");
-    }
+    for (int c = 0; c < 3; ++c) to_lu(light[c] * 2.0, frac, "light position in the object frame");
+    // Camera space is in MU: the camera must stay within 2^22 LU of the mesh.
+    if (std::ldexp(glm::length(eye - centre) + radius, frac) >= std::ldexp(1.0, 22))
+        fail("camera", "distance " + num(glm::length(eye - centre)) + " from the mesh exceeds the camera-space range (" +
+                           num(std::ldexp(1.0, 22 - frac) - radius) + " at this scale)");
 
     f.vertex_count = static_cast<uint16_t>(out->positions.size());
     f.triangle_count = static_cast<uint32_t>(out->indices.size() / 3);

@@ -19,7 +19,8 @@ struct ConvertError : std::runtime_error {
 
 // Owns the arrays a FixedScene points into. Not copyable (the view points here).
 struct ConvertedScene {
-    std::vector<Vec3s> positions, normals;
+    std::vector<Vec3i> positions;  // MU
+    std::vector<Vec3s> normals;    // Q1.14
     std::vector<uint16_t> indices;
     PowTableData pow;
     FixedScene fixed{};

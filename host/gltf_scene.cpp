@@ -16,6 +16,7 @@
 
 #include <tiny_gltf.h>
 
+#include <glm/gtc/constants.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <nlohmann/json.hpp>
@@ -30,7 +31,8 @@
 #include <sstream>
 #include <utility>
 
-static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "glTF buffers are little-endian; memcpy reads assume the host is too");
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+              "glTF buffers are little-endian; memcpy reads assume the host is too");
 
 namespace qr::host {
 namespace {
@@ -45,9 +47,7 @@ struct Bad {
     std::string element, problem;
 };
 
-[[noreturn]] void fail(std::string element, std::string problem) {
-    throw Bad{std::move(element), std::move(problem)};
-}
+[[noreturn]] void fail(std::string element, std::string problem) { throw Bad{std::move(element), std::move(problem)}; }
 
 template <class I>
 std::string at(const std::string& array, I i) {
@@ -62,6 +62,35 @@ std::string one_line(const std::string& text) {
         while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
         if (line.empty()) continue;
         out += (out.empty() ? "" : "; ") + line;
+    }
+    return out;
+}
+
+size_t utf8_length(const std::string& s, size_t i) {
+    const auto byte = [&](size_t k) { return static_cast<unsigned char>(s[k]); };
+    const unsigned char c = byte(i);
+    const size_t n = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+    if (n == 0 || i + n > s.size()) return 0;
+    for (size_t k = 1; k < n; ++k)
+        if ((byte(i + k) & 0xC0) != 0x80) return 0;
+    return n;
+}
+
+// Names and JSON excerpts come from the file: escape control characters and
+// bytes that are not UTF-8, so a message cannot drive the terminal.
+std::string printable(const std::string& s) {
+    static const char* hex = "0123456789abcdef";
+    std::string out;
+    for (size_t i = 0; i < s.size();) {
+        const auto c = static_cast<unsigned char>(s[i]);
+        const size_t n = c >= 0x80 ? utf8_length(s, i) : (c >= 0x20 && c != 0x7F ? 1 : 0);
+        if (n == 0) {
+            out += std::string("\\x") + hex[c >> 4] + hex[c & 15];
+            ++i;
+        } else {
+            out.append(s, i, n);
+            i += n;
+        }
     }
     return out;
 }
@@ -104,16 +133,14 @@ bool non_negative(glm::dvec3 v) { return finite(v) && v.x >= 0 && v.y >= 0 && v.
 // A .gltf with one buffer as a base64 data: URI is 4/3 of the buffer.
 constexpr std::uint64_t kMaxFileBytes = 2 * kMaxBufferBytes;
 
-bool read_bytes(const std::string& path, std::uint64_t limit, std::vector<unsigned char>& out,
-                std::string& why) {
+bool read_bytes(const std::string& path, std::uint64_t limit, std::vector<unsigned char>& out, std::string& why) {
     std::error_code ec;
     if (!fs::exists(path, ec)) return why = "no such file", false;
     if (!fs::is_regular_file(path, ec)) return why = "not a regular file", false;
     const std::uintmax_t size = fs::file_size(path, ec);
     if (ec) return why = ec.message(), false;
     if (size > limit)
-        return why = std::to_string(size) + " bytes exceeds the limit of " + std::to_string(limit) + " bytes",
-               false;
+        return why = std::to_string(size) + " bytes exceeds the limit of " + std::to_string(limit) + " bytes", false;
     out.resize(size);
     std::ifstream in(path, std::ios::binary);
     if (!in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(size)))
@@ -144,9 +171,10 @@ struct Glb {
 };
 
 void check_bin_chunk(const std::vector<unsigned char>& b, std::uint32_t pos, std::uint32_t length, Scene& s) {
-    if (length - pos < 8) fail("GLB chunk 1", "truncated: " + std::to_string(length - pos) + " bytes, a chunk header needs 8");
+    if (length - pos < 8)
+        fail("GLB chunk 1", "truncated: " + std::to_string(length - pos) + " bytes, a chunk header needs 8");
     const std::uint32_t size = le32(&b[pos]), type = le32(&b[pos + 4]);
-    if (type != kChunkBin) fail("GLB chunk 1", "chunk type 0x" + [&] { std::ostringstream o; o << std::hex << type; return o.str(); }() + " is not BIN");
+    if (type != kChunkBin) fail("GLB chunk 1", "the second chunk is not BIN");
     if (size > length - pos - 8)
         fail("GLB chunk 1", "bad chunk length " + std::to_string(size) + ": only " + std::to_string(length - pos - 8) +
                                 " bytes follow its header");
@@ -162,7 +190,8 @@ Glb check_glb(const std::vector<unsigned char>& b, Scene& s) {
     if (length > b.size())
         fail("GLB header", "truncated: the header declares " + std::to_string(length) + " bytes, the file has " +
                                std::to_string(b.size()));
-    if (length < b.size()) s.notices.push_back("GLB: " + plural(b.size() - length, "byte") + " after the declared length ignored");
+    if (length < b.size())
+        s.notices.push_back("GLB: " + plural(b.size() - length, "byte") + " after the declared length ignored");
     if (length < 20) fail("GLB chunk 0", "truncated: no room for the JSON chunk header");
     const std::uint32_t size = le32(&b[12]), type = le32(&b[16]);
     if (type != kChunkJson) fail("GLB chunk 0", "the first chunk is not JSON");
@@ -222,9 +251,11 @@ void check_uri(const std::string& uri, const std::string& element, const std::st
     const std::string name = url_decode(uri);
     if (name.empty()) fail(element, "empty uri");
     if (name[0] == '/' || name[0] == '\\' || name.find(':') != std::string::npos)
-        fail(element, quoted(uri) + " is an absolute path or has a URI scheme; only relative paths inside the "
-                      "scene file's folder are read");
-    if (has_dotdot(name)) fail(element, quoted(uri) + " has a '..' component; only files inside the scene file's folder are read");
+        fail(element, quoted(uri) +
+                          " is an absolute path or has a URI scheme; only relative paths inside the "
+                          "scene file's folder are read");
+    if (has_dotdot(name))
+        fail(element, quoted(uri) + " has a '..' component; only files inside the scene file's folder are read");
     std::error_code ec;
     const fs::path root = fs::weakly_canonical(dir, ec);
     const fs::path full = fs::weakly_canonical(fs::path(dir) / name, ec);
@@ -312,9 +343,11 @@ int choose_scene(const Model& m, Scene& s) {
     if (m.scenes.empty()) fail("scenes", "the file has no scene");
     const int i = m.defaultScene < 0 ? 0 : m.defaultScene;
     if (!valid(i, m.scenes.size()))
-        fail("scene", "default scene " + std::to_string(i) + " does not exist (" + plural(m.scenes.size(), "scene") + ")");
+        fail("scene",
+             "default scene " + std::to_string(i) + " does not exist (" + plural(m.scenes.size(), "scene") + ")");
     if (m.scenes.size() > 1)
-        s.notices.push_back("using scene " + std::to_string(i) + "; " + plural(m.scenes.size() - 1, "other scene") + " ignored");
+        s.notices.push_back("using scene " + std::to_string(i) + "; " + plural(m.scenes.size() - 1, "other scene") +
+                            " ignored");
     return i;
 }
 
@@ -338,7 +371,8 @@ std::vector<int> walk_scene(const Model& m, int si, Scene& s) {
     while (!stack.empty()) {
         const auto [g, parent] = stack.back();
         stack.pop_back();
-        if (seen[static_cast<size_t>(g)]) fail(at("nodes", g), "is reached twice in the hierarchy (cycle or shared child)");
+        if (seen[static_cast<size_t>(g)])
+            fail(at("nodes", g), "is reached twice in the hierarchy (cycle or shared child)");
         seen[static_cast<size_t>(g)] = 1;
         const tinygltf::Node& n = m.nodes[static_cast<size_t>(g)];
         const int self = static_cast<int>(s.nodes.size());
@@ -350,7 +384,8 @@ std::vector<int> walk_scene(const Model& m, int si, Scene& s) {
         }
     }
     if (gl_of.size() < m.nodes.size())
-        s.notices.push_back(plural(m.nodes.size() - gl_of.size(), "node") + " outside scene " + std::to_string(si) + " ignored");
+        s.notices.push_back(plural(m.nodes.size() - gl_of.size(), "node") + " outside scene " + std::to_string(si) +
+                            " ignored");
     return gl_of;
 }
 
@@ -419,7 +454,8 @@ glm::dmat3 from_matrix(const std::vector<double>& v, const std::string& element,
     if (v.size() != 16) fail(element, "needs 16 numbers, has " + std::to_string(v.size()));
     if (!std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) fail(element, "is not finite");
     const glm::dmat4 m = glm::make_mat4(v.data());  // both column-major
-    if (std::abs(m[0][3]) > 1e-9 || std::abs(m[1][3]) > 1e-9 || std::abs(m[2][3]) > 1e-9 || std::abs(m[3][3] - 1) > 1e-9)
+    if (std::abs(m[0][3]) > 1e-9 || std::abs(m[1][3]) > 1e-9 || std::abs(m[2][3]) > 1e-9 ||
+        std::abs(m[3][3] - 1) > 1e-9)
         fail(element, "is not affine (its last row is not 0 0 0 1)");
     const glm::dmat3 a(m);
     out.translation = glm::dvec3(m[3]);
@@ -427,7 +463,10 @@ glm::dmat3 from_matrix(const std::vector<double>& v, const std::string& element,
         out.rotation = glm::normalize(glm::quat_cast(a));
         return glm::dmat3(1.0);
     }
-    if (rule == Scaling::bake && std::abs(glm::determinant(a)) > 1e-12) return a;  // all of it: rotation stays identity
+    if (rule == Scaling::bake) {
+        if (glm::determinant(a) == 0) fail(element, "is singular");
+        return a;  // all of it, shear included: the node's rotation stays identity
+    }
     if (rule == Scaling::drop) {
         s.notices.push_back(element + ": not rigid; only its translation is kept (nothing rendered depends on it)");
         return glm::dmat3(1.0);
@@ -447,7 +486,8 @@ glm::dmat3 from_trs(const tinygltf::Node& n, const std::string& el, Scaling rule
         return glm::dmat3(glm::dvec3(scale.x, 0, 0), glm::dvec3(0, scale.y, 0), glm::dvec3(0, 0, scale.z));
     }
     if (rule == Scaling::drop) {
-        s.notices.push_back(el + " " + quoted(n.name) + ": scale " + vec(scale) + " ignored (nothing rendered depends on it)");
+        s.notices.push_back(el + " " + quoted(n.name) + ": scale " + vec(scale) +
+                            " ignored (nothing rendered depends on it)");
         return glm::dmat3(1.0);
     }
     fail(el, "scale " + vec(scale) + " on node " + quoted(n.name) +
@@ -486,7 +526,8 @@ struct Elements {
 
 const tinygltf::Accessor& accessor(const Model& m, int a, const std::string& user) {
     if (!valid(a, m.accessors.size()))
-        fail(user, "accessor " + std::to_string(a) + " does not exist (" + plural(m.accessors.size(), "accessor") + ")");
+        fail(user,
+             "accessor " + std::to_string(a) + " does not exist (" + plural(m.accessors.size(), "accessor") + ")");
     return m.accessors[static_cast<size_t>(a)];
 }
 
@@ -494,7 +535,8 @@ const tinygltf::BufferView& buffer_view(const Model& m, int v) {
     const std::string el = at("bufferViews", v);
     const tinygltf::BufferView& view = m.bufferViews[static_cast<size_t>(v)];
     if (!valid(view.buffer, m.buffers.size()))
-        fail(el + ".buffer", "buffer " + std::to_string(view.buffer) + " does not exist (" + plural(m.buffers.size(), "buffer") + ")");
+        fail(el + ".buffer",
+             "buffer " + std::to_string(view.buffer) + " does not exist (" + plural(m.buffers.size(), "buffer") + ")");
     const size_t have = m.buffers[static_cast<size_t>(view.buffer)].data.size();
     if (view.byteOffset > have || view.byteLength > have - view.byteOffset)
         fail(el, "byteOffset " + std::to_string(view.byteOffset) + " + byteLength " + std::to_string(view.byteLength) +
@@ -513,14 +555,15 @@ Elements locate(const Model& m, int a, size_t elem_size) {
     const tinygltf::BufferView& view = buffer_view(m, acc.bufferView);
     const size_t stride = view.byteStride ? view.byteStride : elem_size;
     if (stride < elem_size)
-        fail(at("bufferViews", acc.bufferView) + ".byteStride", "stride " + std::to_string(stride) + " is smaller than the " +
-                                                                    std::to_string(elem_size) + "-byte elements of " + el);
+        fail(at("bufferViews", acc.bufferView) + ".byteStride",
+             "stride " + std::to_string(stride) + " is smaller than the " + std::to_string(elem_size) +
+                 "-byte elements of " + el);
     const size_t room = view.byteLength;
     if (acc.count > 0 && (acc.byteOffset > room || elem_size > room - acc.byteOffset ||
                           acc.count - 1 > (room - acc.byteOffset - elem_size) / stride))
-        fail(el, plural(acc.count, "element") + " of " + std::to_string(elem_size) + " bytes, stride " + std::to_string(stride) +
-                     ", from byteOffset " + std::to_string(acc.byteOffset) + " overrun bufferViews[" +
-                     std::to_string(acc.bufferView) + "] (" + plural(room, "byte") + ")");
+        fail(el, plural(acc.count, "element") + " of " + std::to_string(elem_size) + " bytes, stride " +
+                     std::to_string(stride) + ", from byteOffset " + std::to_string(acc.byteOffset) +
+                     " overrun bufferViews[" + std::to_string(acc.bufferView) + "] (" + plural(room, "byte") + ")");
     const unsigned char* data = m.buffers[static_cast<size_t>(view.buffer)].data.data();
     return Elements{data + view.byteOffset + acc.byteOffset, stride, acc.count};
 }
@@ -679,7 +722,8 @@ void append_primitive(const Model& m, int mi, size_t k, RawMesh& r) {
     const std::vector<glm::dvec3> positions = read_vec3(m, pos->second, where + ".attributes.POSITION");
     if (r.positions.size() + positions.size() > UINT32_MAX) fail(where, "too many vertices for 32-bit indices");
     const auto base = static_cast<std::uint32_t>(r.positions.size());
-    for (std::uint32_t i : to_triangles(read_indices(m, p.indices, positions.size(), where + ".indices"), p.mode, where))
+    for (std::uint32_t i :
+         to_triangles(read_indices(m, p.indices, positions.size(), where + ".indices"), p.mode, where))
         r.indices.push_back(base + i);
     read_normals(m, p, positions.size(), where, r);
     r.positions.insert(r.positions.end(), positions.begin(), positions.end());
@@ -713,7 +757,8 @@ size_t drop_degenerate(RawMesh& r) {
     const double eps = 1e-12 * diag * diag;
     std::vector<std::uint32_t> kept;
     for (size_t t = 0; t + 2 < r.indices.size(); t += 3)
-        if (glm::length(face_normal(r, t)) > eps) kept.insert(kept.end(), r.indices.begin() + t, r.indices.begin() + t + 3);
+        if (glm::length(face_normal(r, t)) > eps)
+            kept.insert(kept.end(), r.indices.begin() + t, r.indices.begin() + t + 3);
     const size_t dropped = (r.indices.size() - kept.size()) / 3;
     r.indices = std::move(kept);
     return dropped;
@@ -741,7 +786,8 @@ void note_mesh(const RawMesh& r, const std::string& el, size_t dropped, Scene& s
         s.notices.push_back(el + ": " + plural(r.primitives_without_normals, "primitive") +
                             " without NORMAL: computed smooth area-weighted normals");
     if (r.zero_normals)
-        s.notices.push_back(el + ": " + plural(r.zero_normals, "zero-length normal") + " replaced by computed smooth normals");
+        s.notices.push_back(el + ": " + plural(r.zero_normals, "zero-length normal") +
+                            " replaced by computed smooth normals");
     if (dropped) s.notices.push_back(el + ": dropped " + plural(dropped, "degenerate (zero-area) triangle"));
     if (!r.ignored_attributes.empty())
         s.notices.push_back(el + ": ignored vertex attributes: " +
@@ -758,7 +804,8 @@ void load_mesh(const Model& m, int mi, const glm::dmat3& linear, Scene& s) {
     bake(r, linear);
     const size_t dropped = drop_degenerate(r);
     if (r.indices.empty())
-        fail(el, dropped ? "no triangles left after dropping " + plural(dropped, "degenerate triangle") : "has no triangles");
+        fail(el, dropped ? "no triangles left after dropping " + plural(dropped, "degenerate triangle")
+                         : "has no triangles");
     finish_normals(r);
     note_mesh(r, el, dropped, s);
     s.mesh = Mesh{std::move(r.positions), std::move(r.normals), std::move(r.indices)};
@@ -769,11 +816,13 @@ void choose_mesh(const Model& m, const std::vector<int>& gl_of, const Roles& rol
     const int g = gl_of[static_cast<size_t>(roles.mesh)];
     const tinygltf::Node& n = m.nodes[static_cast<size_t>(g)];
     if (!valid(n.mesh, m.meshes.size()))
-        fail(at("nodes", g) + ".mesh", "mesh " + std::to_string(n.mesh) + " does not exist (" + plural(m.meshes.size(), "mesh") + ")");
+        fail(at("nodes", g) + ".mesh",
+             "mesh " + std::to_string(n.mesh) + " does not exist (" + plural(m.meshes.size(), "mesh") + ")");
     if (roles.meshes > 1 || m.meshes.size() > 1)
-        s.notices.push_back("using meshes[" + std::to_string(n.mesh) + "] " + quoted(m.meshes[static_cast<size_t>(n.mesh)].name) +
-                            " of node " + quoted(n.name) + "; " + plural(roles.meshes - 1, "other mesh node") +
-                            " ignored (the file has " + plural(m.meshes.size(), "mesh") + ")");
+        s.notices.push_back("using meshes[" + std::to_string(n.mesh) + "] " +
+                            quoted(m.meshes[static_cast<size_t>(n.mesh)].name) + " of node " + quoted(n.name) + "; " +
+                            plural(roles.meshes - 1, "other mesh node") + " ignored (the file has " +
+                            plural(m.meshes.size(), "mesh") + ")");
     s.mesh_node = roles.mesh;
 }
 
@@ -813,7 +862,8 @@ void read_phong(const tinygltf::Value& phong, const std::string& el, Material& o
     check_coefficient(out.ka, el + ".ka");
     check_coefficient(out.kd, el + ".kd");
     check_coefficient(out.ks, el + ".ks");
-    if (!(out.shininess >= 1 && out.shininess <= 10000)) fail(el + ".shininess", num(out.shininess) + " is not in [1, 10000]");
+    if (!(out.shininess >= 1 && out.shininess <= 10000))
+        fail(el + ".shininess", num(out.shininess) + " is not in [1, 10000]");
     out.Ca = phong_color(phong, "ambient", out.Ca, el);
     out.Cs = phong_color(phong, "specular", out.Cs, el);
     static const std::set<std::string> known = {"ka", "kd", "ks", "shininess", "ambient", "specular"};
@@ -849,9 +899,12 @@ void note_material(const tinygltf::Material& mat, const std::string& el, Scene& 
 
 void note_other_materials(const tinygltf::Mesh& mesh, const std::string& el, Scene& s) {
     const int first = mesh.primitives[0].material;
-    const size_t others = static_cast<size_t>(std::count_if(mesh.primitives.begin(), mesh.primitives.end(),
-                                                            [&](const tinygltf::Primitive& p) { return p.material != first; }));
-    if (others) s.notices.push_back(el + ": " + plural(others, "primitive") + " with another material drawn with that of primitive 0");
+    const size_t others =
+        static_cast<size_t>(std::count_if(mesh.primitives.begin(), mesh.primitives.end(),
+                                          [&](const tinygltf::Primitive& p) { return p.material != first; }));
+    if (others)
+        s.notices.push_back(el + ": " + plural(others, "primitive") +
+                            " with another material drawn with that of primitive 0");
 }
 
 void set_material(const Model& m, int mi, Scene& s) {
@@ -865,7 +918,8 @@ void set_material(const Model& m, int mi, Scene& s) {
         s.notices.push_back(prim + " has no material: glTF's default (white), the seed's Phong coefficients");
     } else {
         if (!valid(i, m.materials.size()))
-            fail(prim + ".material", "material " + std::to_string(i) + " does not exist (" + plural(m.materials.size(), "material") + ")");
+            fail(prim + ".material",
+                 "material " + std::to_string(i) + " does not exist (" + plural(m.materials.size(), "material") + ")");
         const tinygltf::Material& mat = m.materials[static_cast<size_t>(i)];
         const std::string el = at("materials", i);
         out.Cd = base_color(mat, el);
@@ -911,19 +965,22 @@ void set_camera(const Model& m, const std::vector<int>& gl_of, const Roles& role
     const int g = gl_of[static_cast<size_t>(roles.camera)];
     const tinygltf::Node& n = m.nodes[static_cast<size_t>(g)];
     if (!valid(n.camera, m.cameras.size()))
-        fail(at("nodes", g) + ".camera", "camera " + std::to_string(n.camera) + " does not exist (" + plural(m.cameras.size(), "camera") + ")");
+        fail(at("nodes", g) + ".camera",
+             "camera " + std::to_string(n.camera) + " does not exist (" + plural(m.cameras.size(), "camera") + ")");
     const tinygltf::Camera& cam = m.cameras[static_cast<size_t>(n.camera)];
     const std::string el = at("cameras", n.camera);
     if (cam.type == "orthographic")
         fail(el, "orthographic camera (node " + quoted(n.name) + ") is not supported: perspective only");
     if (cam.type != "perspective") fail(el + ".type", quoted(cam.type) + " is not supported: perspective only");
     const double yfov = cam.perspective.yfov, znear = cam.perspective.znear;
-    if (!(yfov > 0 && yfov < M_PI)) fail(el + ".perspective.yfov", num(yfov) + " is not in (0, pi) radians");
+    if (!(yfov > 0 && yfov < glm::pi<double>()))
+        fail(el + ".perspective.yfov", num(yfov) + " is not in (0, pi) radians");
     if (!(znear > 0 && std::isfinite(znear))) fail(el + ".perspective.znear", num(znear) + " must be finite and > 0");
     s.camera = Camera{roles.camera, yfov, znear};
     if (roles.cameras > 1 || m.cameras.size() > 1)
-        s.notices.push_back("using " + el + " of node " + quoted(n.name) + "; " + plural(roles.cameras - 1, "other camera node") +
-                            " ignored (the file has " + plural(m.cameras.size(), "camera") + ")");
+        s.notices.push_back("using " + el + " of node " + quoted(n.name) + "; " +
+                            plural(roles.cameras - 1, "other camera node") + " ignored (the file has " +
+                            plural(m.cameras.size(), "camera") + ")");
 }
 
 // ---------------------------------------------------------------- light
@@ -934,7 +991,8 @@ int light_index(const Model& m, int g) {
     if (!v.IsObject() || !v.Has("light") || !v.Get("light").IsInt()) fail(el, "has no integer \"light\"");
     const int i = v.Get("light").Get<int>();
     if (!valid(i, m.lights.size()))
-        fail(el + ".light", "light " + std::to_string(i) + " does not exist (" + plural(m.lights.size(), "light") + ")");
+        fail(el + ".light",
+             "light " + std::to_string(i) + " does not exist (" + plural(m.lights.size(), "light") + ")");
     return i;
 }
 
@@ -958,7 +1016,8 @@ void set_light(const Model& m, const std::vector<int>& gl_of, const Roles& roles
     const std::string el = at("extensions.KHR_lights_punctual.lights", li);
     const std::string& node = m.nodes[static_cast<size_t>(g)].name;
     if (light.type == "spot" || light.type == "directional")
-        s.notices.push_back(el + ": " + light.type + " light treated as a point light at the origin of node " + quoted(node));
+        s.notices.push_back(el + ": " + light.type + " light treated as a point light at the origin of node " +
+                            quoted(node));
     else if (light.type != "point")
         fail(el + ".type", quoted(light.type) + " is not a KHR_lights_punctual light type");
     const glm::dvec3 color = read3(light.color, glm::dvec3(1.0), el + ".color");
@@ -967,8 +1026,9 @@ void set_light(const Model& m, const std::vector<int>& gl_of, const Roles& roles
         fail(el + ".intensity", num(light.intensity) + " must be finite and > 0");
     s.light = Light{roles.light, color * light.intensity};
     if (roles.lights > 1 || m.lights.size() > 1)
-        s.notices.push_back("using " + el + " of node " + quoted(node) + "; " + plural(roles.lights - 1, "other light node") +
-                            " ignored (the file has " + plural(m.lights.size(), "light") + ")");
+        s.notices.push_back("using " + el + " of node " + quoted(node) + "; " +
+                            plural(roles.lights - 1, "other light node") + " ignored (the file has " +
+                            plural(m.lights.size(), "light") + ")");
 }
 
 // ---------------------------------------------------------------- the rest
@@ -988,7 +1048,8 @@ void note_ignored(const Model& m, Scene& s) {
     if (!parts.empty()) s.notices.push_back("ignored: " + join(parts, ", "));
     for (const std::string& ext : m.extensionsRequired)
         if (ext != "KHR_lights_punctual")
-            s.notices.push_back("extension " + ext + " is required by the file but not supported; the scene may be incomplete");
+            s.notices.push_back("extension " + ext +
+                                " is required by the file but not supported; the scene may be incomplete");
 }
 
 void build_scene(const Model& m, Scene& s) {
@@ -1019,13 +1080,14 @@ Scene load(const std::string& path) {
     const std::string dir = folder_of(path);
     const Allowed allowed = check_buffers(glb ? glb->json : std::string(bytes.begin(), bytes.end()), dir);
     build_scene(parse_model(bytes, glb, dir, allowed, s), s);
+    for (std::string& n : s.notices) n = printable(one_line(n));
     return s;
 }
 
 }  // namespace
 
 SceneError::SceneError(const std::string& path, const std::string& element, const std::string& problem)
-    : std::runtime_error(one_line(path) + ": " + one_line(element) + ": " + one_line(problem)),
+    : std::runtime_error(printable(one_line(path) + ": " + one_line(element) + ": " + one_line(problem))),
       path_(path),
       element_(element),
       problem_(problem) {}

@@ -37,18 +37,19 @@ struct UsageError : std::runtime_error {
 
 const char* kHelp =
     "usage: qraster [--scene FILE] [--out-dir DIR] [--size WxH]\n"
-    "       qraster render SCENE --out FILE.png [--mode M] [--raw FILE.raw] [--format F] [pose] [--size WxH]\n"
+    "       qraster render SCENE --out FILE.png [--mode M] [--raw FILE.raw] [--gray-raw FILE] [--format F] [pose] [--size WxH]\n"
     "       qraster compare SCENE --heatmap FILE.png [--mode M] [pose] [--size WxH]\n"
     "  --mode diffuse|gouraud|phong   (default phong)\n"
     "  --format rgb565|rgb888|gray4   framebuffer format of the PNG (default rgb565)\n"
     "  --raw FILE                     also write the RGB565 framebuffer, little-endian, no header\n"
+    "  --gray-raw FILE                also write the GRAY4 framebuffer: one byte (0..15) per pixel, no header\n"
     "  --size WxH                     render size (default 240x240, at most 2048x2048)\n"
     "  pose: --rotate X,Y,Z  rotate the bunny's node (degrees about its parent's axes)\n"
     "        --move X,Y,Z    move the bunny's node\n"
     "        --light X,Y,Z   put the light at this point of the scene frame\n";
 
 struct Options {
-    std::string command, scene = QR_DEFAULT_SCENE, out, raw, heatmap, out_dir = "out";
+    std::string command, scene = QR_DEFAULT_SCENE, out, raw, gray_raw, heatmap, out_dir = "out";
     Mode mode = Mode::phong;
     PixelFormat format = PixelFormat::rgb565;
     int width = 240, height = 240;
@@ -101,6 +102,7 @@ Options parse(int argc, char** argv) {
             else throw UsageError("--format: unknown format '" + v + "' (rgb565, rgb888, gray4)");
         } else if (a == "--out") o.out = value();
         else if (a == "--raw") o.raw = value();
+        else if (a == "--gray-raw" && o.command == "render") o.gray_raw = value();
         else if (a == "--heatmap") o.heatmap = value();
         else if (a == "--scene" && o.command.empty()) o.scene = value();
         else if (a == "--out-dir" && o.command.empty()) o.out_dir = value();
@@ -193,9 +195,23 @@ int main_job(const Options& o) {
     return 0;
 }
 
+// The GRAY4 framebuffer as w*h bytes 0..15 (what the SSD0323 firmware sends), atomically.
+void write_raw_gray4(const std::string& path, const std::vector<uint8_t>& gray4) {
+    const std::string tmp = path + ".tmp";
+    FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f) throw std::runtime_error(path + ": cannot create " + tmp + " (" + std::strerror(errno) + ")");
+    const bool ok = std::fwrite(gray4.data(), 1, gray4.size(), f) == gray4.size();
+    if (std::fclose(f) != 0 || !ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
+        const int e = errno;
+        std::remove(tmp.c_str());
+        throw std::runtime_error(path + ": cannot write (" + std::strerror(e) + ")");
+    }
+}
+
 int render_cmd(const Options& o) {
     check_writable(o.out);
     check_writable(o.raw);
+    check_writable(o.gray_raw);
     const Scene s = load(o);
     const auto c = convert(o, s);
     const qr::Shading sh = shading_of(o.mode);
@@ -204,6 +220,9 @@ int render_cmd(const Options& o) {
         const SimFrame f565 = o.format == PixelFormat::rgb565 ? f : simulate(*c, sh, PixelFormat::rgb565, o.width, o.height);
         write_raw_rgb565_le(o.raw, f565.width, f565.height, f565.rgb565.data());
     }
+    if (!o.gray_raw.empty())
+        write_raw_gray4(o.gray_raw, o.format == PixelFormat::gray4 ? f.gray4
+                                                                   : simulate(*c, sh, PixelFormat::gray4, o.width, o.height).gray4);
     write_png(o.out, f.width, f.height, f.rgb888.data());
     std::printf("%s: %s %dx%d, %u triangles drawn, %u px shaded\n", o.out.c_str(), mode_name(o.mode), f.width, f.height,
                 f.stats.rasterized, f.stats.shaded);

@@ -5,6 +5,8 @@
 //   ->  perspective-correct interpolation  ->  depth test  ->  fragment program.
 #include "reference.h"
 
+#include "qraster/config.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -62,7 +64,9 @@ glm::dvec3 light(const Uniforms& u, const glm::dvec3& N, const glm::dvec3& L, co
     const Material& m = u.mat;
     glm::dvec3 I = m.ka * m.Ca;                            // Ka*Ca
     I += m.kd * m.Cd * glm::max(glm::dot(N, L), 0.0);      // Kd*Cd*max(N.L,0)
-    if (specular) {
+    // A light behind the surface (N.L <= 0) makes no highlight: without this
+    // test reflect() would put one on the unlit side.
+    if (specular && glm::dot(N, L) > 0.0) {
         const glm::dvec3 R = glm::reflect(-L, N);          // R = reflect(-L, N) = -L - 2*dot(N,-L)*N
         // max(R.V,0)^s; note pow(0,0) = 1 here (GLSL leaves it undefined).
         I += m.ks * m.Cs * glm::pow(glm::max(glm::dot(R, V), 0.0), m.shininess);
@@ -284,9 +288,14 @@ RefImage render_reference(const Scene& scene, Mode mode, int width, int height) 
 
     // Projection: f = (height/2) / tan(yfov/2); x_s = W/2 + f*x/w, y_s = H/2 - f*y/w.
     const double f = (height / 2.0) / std::tan(scene.camera.yfov / 2.0);
+    // The coverage rule includes the snap of screen positions to the sub-pixel
+    // grid (QR_SUBPIXEL_BITS, as D3D-class rasterizers specify), so a pixel
+    // centre is inside a triangle for both renderers or for neither.
+    const double grid = std::ldexp(1.0, QR_SUBPIXEL_BITS);
+    auto snap = [grid](double v) { return std::round(v * grid) / grid; };
     auto project = [&](const glm::dvec3& c) {
         const double w = -c.z;
-        return glm::dvec2(width / 2.0 + f * c.x / w, height / 2.0 - f * c.y / w);
+        return glm::dvec2(snap(width / 2.0 + f * c.x / w), snap(height / 2.0 - f * c.y / w));
     };
 
     auto draw = [&](const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) {

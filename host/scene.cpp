@@ -33,8 +33,7 @@ Rigid to_scene(const Scene& s, int node) {
     for (int i = node; i != -1; i = s.nodes[static_cast<size_t>(i)].parent) {
         check_index(s, i);
         if (++steps > s.nodes.size())
-            throw std::invalid_argument("qr::host: parent chain of node " + std::to_string(node) +
-                                        " has a cycle");
+            throw std::invalid_argument("qr::host: parent chain of node " + std::to_string(node) + " has a cycle");
         const Rigid l = local_transform(s.nodes[static_cast<size_t>(i)]);
         m = Rigid{l.r * m.r, l.r * m.t + l.t};
     }

@@ -12,7 +12,7 @@ struct DiffuseShader {
     static constexpr int kDirectionGroups = 0;
 
     static void vertex(const Uniforms& u, const VertexIn& in, int32_t varying[]) {
-        const Vec3i p{in.position.x, in.position.y, in.position.z};
+        const Vec3i p = position_lu(in);
         const Vec3i l = normalize_unit(sub(u.light_in_object, p));
         phong_light(*u.material, normal_to_unit(in.normal), l, Vec3i{0, 0, 0}, false, varying);
     }

@@ -14,7 +14,7 @@ struct PhongShader {
     static constexpr int kDirectionGroups = 3;
 
     static void vertex(const Uniforms& u, const VertexIn& in, int32_t varying[]) {
-        const Vec3i p{in.position.x, in.position.y, in.position.z};
+        const Vec3i p = position_lu(in);
         const Vec3i l = sub(u.light_in_object, p);
         const Vec3i v = sub(u.eye_in_object, p);
         const int32_t out[9] = {in.normal.x, in.normal.y, in.normal.z, l.x, l.y, l.z, v.x, v.y, v.z};

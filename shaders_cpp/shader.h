@@ -30,8 +30,14 @@ struct Uniforms {
 };
 
 struct VertexIn {
-    Vec3s position;  // LU, object frame
+    Vec3i position;  // MU, object frame
     Vec3s normal;    // Q1.14
 };
+
+// The vertex position in LU, the unit of the light and eye uniforms.
+inline Vec3i position_lu(const VertexIn& in) {
+    return {rshift_round(in.position.x, kMeshFineBits), rshift_round(in.position.y, kMeshFineBits),
+            rshift_round(in.position.z, kMeshFineBits)};
+}
 
 }  // namespace qr

@@ -10,3 +10,8 @@ function(qr_test name)
 endfunction()
 
 # One line per test program; append, do not reorder.
+qr_test(test_gltf_scene test_gltf_scene.cpp)
+qr_test(test_reference test_reference.cpp)
+qr_test(test_fixmath test_fixmath.cpp)
+qr_test(test_frame test_frame.cpp)
+qr_test(test_raster test_raster.cpp)

@@ -31,7 +31,7 @@ PACKAGES=(
 )
 # Foreign architectures (Debian multiarch) and their packages.
 FOREIGN_ARCHES=(armhf arm64)
-FOREIGN_PACKAGES=(libgpiod-dev:armhf libgpiod-dev:arm64)
+FOREIGN_PACKAGES=(libgpiod-dev:armhf libgpiod-dev:arm64 libgtest-dev:armhf libgtest-dev:arm64)
 
 step() { printf 'setup: %s\n' "$*"; }
 die()  { printf 'setup: ERROR: %s\n' "$*" >&2; exit 1; }

@@ -5,12 +5,17 @@
 namespace qr {
 namespace {
 
-int32_t saturate32(int64_t v) {
-    return static_cast<int32_t>(clamp_i64(v, INT32_MIN, INT32_MAX));
-}
-
-int64_t row_dot(const q30_t r[3], Vec3i v) {
-    return static_cast<int64_t>(r[0]) * v.x + static_cast<int64_t>(r[1]) * v.y + static_cast<int64_t>(r[2]) * v.z;
+// (r * v) >> 30 for a Q2.30 row and |v| < 2^46, rounded, without overflow:
+// the row entry is split in two 15-bit halves.
+int64_t row_apply(const q30_t r[3], Vec3l v) {
+    int64_t hi = 0, lo = 0;
+    const int64_t c[3] = {v.x, v.y, v.z};
+    for (int k = 0; k < 3; ++k) {
+        const int64_t rh = r[k] >> 15, rl = r[k] & 0x7FFF;  // r = rh * 2^15 + rl
+        hi += rh * c[k];
+        lo += rl * c[k];
+    }
+    return rshift_round64(hi + (lo >> 15), 15);
 }
 
 }  // namespace
@@ -21,18 +26,14 @@ RigidTransform identity_transform() {
     return t;
 }
 
-Vec3i apply_direction(const RigidTransform& t, Vec3i d) {
+Vec3l apply_direction(const RigidTransform& t, Vec3l d) {
     const auto& m = t.rotation.m;
-    return {saturate32(rshift_round64(row_dot(m[0], d), kQ30)), saturate32(rshift_round64(row_dot(m[1], d), kQ30)),
-            saturate32(rshift_round64(row_dot(m[2], d), kQ30))};
+    return {row_apply(m[0], d), row_apply(m[1], d), row_apply(m[2], d)};
 }
 
-Vec3i apply_point(const RigidTransform& t, Vec3i p) {
-    const auto& m = t.rotation.m;
-    const Vec3i& o = t.translation;
-    return {saturate32(rshift_round64(row_dot(m[0], p), kQ30) + o.x),
-            saturate32(rshift_round64(row_dot(m[1], p), kQ30) + o.y),
-            saturate32(rshift_round64(row_dot(m[2], p), kQ30) + o.z)};
+Vec3l apply_point(const RigidTransform& t, Vec3l p) {
+    const Vec3l r = apply_direction(t, p);
+    return {r.x + t.translation.x, r.y + t.translation.y, r.z + t.translation.z};
 }
 
 RigidTransform compose(const RigidTransform& outer, const RigidTransform& inner) {
@@ -51,7 +52,7 @@ RigidTransform inverse(const RigidTransform& t) {
     RigidTransform r{};
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) r.rotation.m[i][j] = t.rotation.m[j][i];
-    const Vec3i back = apply_direction(r, t.translation);
+    const Vec3l back = apply_direction(r, t.translation);
     r.translation = {-back.x, -back.y, -back.z};
     return r;
 }

@@ -15,12 +15,37 @@ namespace {
 using raster::ScreenVertex;
 
 // Per-frame constants of the camera and the depth mapping.
+// Object (MU) to camera space (CU = MU) for the vertex stage: int32 in,
+// int32 out, one 64-bit product per matrix entry.
+struct VertexTransform {
+    q30_t m[3][3];
+    int32_t t[3];
+
+    Vec3i apply(Vec3i p) const {
+        int32_t r[3];
+        for (int i = 0; i < 3; ++i) {
+            const int64_t s = static_cast<int64_t>(m[i][0]) * p.x + static_cast<int64_t>(m[i][1]) * p.y +
+                              static_cast<int64_t>(m[i][2]) * p.z;
+            r[i] = static_cast<int32_t>(clamp_i64(rshift_round64(s, kQ30) + t[i], INT32_MIN, INT32_MAX));
+        }
+        return {r[0], r[1], r[2]};
+    }
+};
+
+int32_t saturate32(int64_t v) { return static_cast<int32_t>(clamp_i64(v, INT32_MIN, INT32_MAX)); }
+
+// A point of the object frame (MU) in LU, the unit of the shaders' uniforms.
+Vec3i to_lu(Vec3l p) {
+    return {saturate32(rshift_round64(p.x, kMeshFineBits)), saturate32(rshift_round64(p.y, kMeshFineBits)),
+            saturate32(rshift_round64(p.z, kMeshFineBits))};
+}
+
 struct View {
-    RigidTransform object_to_camera;
+    VertexTransform object_to_camera;
     int64_t f_q16;             // focal length in pixels, Q16
     int64_t cx_q16, cy_q16;    // screen centre, Q16 pixels
-    int32_t znear;             // LU
-    int64_t depth_near, depth_far;  // LU: the mesh's bounding sphere in depth
+    int32_t znear;             // CU
+    int64_t depth_near, depth_far;  // CU: the mesh's bounding sphere in depth
     int64_t depth_k;           // kDepthMax * far / (far - near), Q0 (clamped)
     ClipPlanes planes;
     int width, height;
@@ -28,14 +53,19 @@ struct View {
 
 View make_view(const FixedScene& s, const SceneGraph& g, const Target& t) {
     View v{};
-    v.object_to_camera = frame_to_frame(g.frame[s.mesh_frame], g.frame[s.camera_frame]);
+    const RigidTransform o2c = frame_to_frame(g.frame[s.mesh_frame], g.frame[s.camera_frame]);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) v.object_to_camera.m[i][j] = o2c.rotation.m[i][j];
+    v.object_to_camera.t[0] = saturate32(o2c.translation.x);
+    v.object_to_camera.t[1] = saturate32(o2c.translation.y);
+    v.object_to_camera.t[2] = saturate32(o2c.translation.z);
     v.width = t.width;
     v.height = t.height;
     v.f_q16 = (static_cast<int64_t>(t.height) * s.inv_tan_half_fov_q16) / 2;
     v.cx_q16 = static_cast<int64_t>(t.width) << 15;
     v.cy_q16 = static_cast<int64_t>(t.height) << 15;
     v.znear = s.znear;
-    const Vec3i c = apply_point(v.object_to_camera, s.bound_centre);
+    const Vec3i c = v.object_to_camera.apply(s.bound_centre);
     const int64_t wc = -static_cast<int64_t>(c.z);
     v.depth_near = wc - s.bound_radius > s.znear ? wc - s.bound_radius : s.znear;
     v.depth_far = wc + s.bound_radius > v.depth_near + 1 ? wc + s.bound_radius : v.depth_near + 1;
@@ -95,7 +125,7 @@ struct Frame3 {
         if (e.valid && e.index == index) return e;
         QR_PROFILE(kStageVertex);
         const VertexIn in{scene.positions[index], scene.normals[index]};
-        const Vec3i p = apply_point(view.object_to_camera, {in.position.x, in.position.y, in.position.z});
+        const Vec3i p = view.object_to_camera.apply(in.position);
         e.index = index;
         e.valid = 1;
         e.cx = p.x;
@@ -341,8 +371,8 @@ bool render(const FixedScene& scene, const SceneGraph& graph, Shading shading, T
     const View view = make_view(scene, graph, target);
     const Frame& object = graph.frame[scene.mesh_frame];
     Uniforms u;
-    u.light_in_object = express_point(graph.frame[scene.light_frame], object, {0, 0, 0});
-    u.eye_in_object = express_point(graph.frame[scene.camera_frame], object, {0, 0, 0});
+    u.light_in_object = to_lu(express_point(graph.frame[scene.light_frame], object, {0, 0, 0}));
+    u.eye_in_object = to_lu(express_point(graph.frame[scene.camera_frame], object, {0, 0, 0}));
     u.material = &scene.material;
     switch (shading) {
         case Shading::diffuse: render_with<DiffuseShader>(scene, view, u, target, work, st); break;

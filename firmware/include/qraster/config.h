@@ -34,7 +34,7 @@
 
 // Reciprocal square root: index bits of the seed table and Newton steps.
 #ifndef QR_RSQRT_TABLE_BITS
-#define QR_RSQRT_TABLE_BITS 6
+#define QR_RSQRT_TABLE_BITS 8
 #endif
 #ifndef QR_RSQRT_NEWTON
 #define QR_RSQRT_NEWTON 2

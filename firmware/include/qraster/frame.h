@@ -4,8 +4,10 @@
 // the light (given in the scene frame) and the camera origin (given in the
 // camera frame) reach the object frame every frame (seed 2.1.2 and 2.2).
 //
-// Rotations are Q2.30, translations are lengths (LU, see q.h). All of this
-// runs once per frame, so it uses 64-bit products freely.
+// Rotations are Q2.30; translations are int64 MU (|t| < 2^46), fine enough
+// that a camera placed by the scene graph lands on the sub-pixel grid where
+// the double reference puts it, and wide enough for a light 1e4 units away.
+// All of this runs once per frame, so it uses 64-bit products freely.
 #pragma once
 #include <stdint.h>
 
@@ -14,6 +16,10 @@
 
 namespace qr {
 
+struct Vec3l {  // int64 components, MU
+    int64_t x, y, z;
+};
+
 struct Rot {
     q30_t m[3][3];  // row-major; p' = m * p
 };
@@ -21,14 +27,14 @@ struct Rot {
 // p_parent = rotation * p + translation
 struct RigidTransform {
     Rot rotation;
-    Vec3i translation;  // LU
+    Vec3l translation;  // MU
 };
 
 RigidTransform identity_transform();
 RigidTransform compose(const RigidTransform& outer, const RigidTransform& inner);  // outer after inner
 RigidTransform inverse(const RigidTransform& t);
-Vec3i apply_point(const RigidTransform& t, Vec3i p);      // LU -> LU (64-bit intermediate, saturates at 2^31)
-Vec3i apply_direction(const RigidTransform& t, Vec3i d);  // rotation only
+Vec3l apply_point(const RigidTransform& t, Vec3l p);      // MU -> MU, |p| < 2^46
+Vec3l apply_direction(const RigidTransform& t, Vec3l d);  // rotation only
 
 struct Frame {
     const Frame* parent;  // nullptr = the scene frame itself (the root)
@@ -39,7 +45,7 @@ struct Frame {
 
 // The transform that takes coordinates in `from` to coordinates in `to`.
 RigidTransform frame_to_frame(const Frame& from, const Frame& to);
-inline Vec3i express_point(const Frame& from, const Frame& to, Vec3i p) {
+inline Vec3l express_point(const Frame& from, const Frame& to, Vec3l p) {
     return apply_point(frame_to_frame(from, to), p);
 }
 

@@ -7,7 +7,10 @@
 //   length (LU)     int32_t   x * 2^-length_frac world   |x| < 2^30; length_frac is chosen
 //                             units                      per scene by the host from its
 //                                                        bounds (scene.h)
-//   mesh position   int16_t   LU                         |x| < 2^15 (host refuses larger)
+//   mesh position   int32_t   MU = LU * 2^-8             |x| < 2^23: 8 bits finer than LU, so
+//                                                        vertices land on the sub-pixel grid
+//   camera space    int32_t   CU = MU                    |x| < 2^30 (host refuses cameras
+//                                                        farther than 2^22 LU from the mesh)
 //   mesh normal     q14_t     Q1.14 (int16)              unit vectors, [-1, 1]
 //   rotation        q30_t     Q2.30 (int32)              rotation matrix entries, [-1, 1]
 //   vertex rotation q14_t     Q1.14                      per-frame copy for the vertex stage
@@ -34,6 +37,7 @@ constexpr int kColourFrac = 16;
 constexpr qc16_t kColourOne = 1 << kColourFrac;
 constexpr int kUnitFrac = QR_UNIT_FRAC;
 constexpr int kSubpixelBits = QR_SUBPIXEL_BITS;
+constexpr int kMeshFineBits = 8;  // MU = LU * 2^-kMeshFineBits
 
 static_assert(QR_UNIT_FRAC >= 12 && QR_UNIT_FRAC <= 30, "QR_UNIT_FRAC out of range");
 static_assert(QR_SUBPIXEL_BITS >= 4 && QR_SUBPIXEL_BITS <= 8, "QR_SUBPIXEL_BITS out of range");

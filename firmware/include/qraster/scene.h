@@ -32,16 +32,16 @@ struct FixedScene {
     int8_t length_frac;  // 1 LU = 2^-length_frac scene units (informative: the core never needs it)
     uint16_t vertex_count;
     uint32_t triangle_count;
-    const Vec3s* positions;     // LU, object frame
+    const Vec3i* positions;     // MU, object frame
     const Vec3s* normals;       // Q1.14 unit
     const uint16_t* indices;    // 3 per triangle, counter-clockwise = front
     FixedMaterial material;
     // Perspective camera: looks down -Z of its frame, +Y up.
     uint32_t inv_tan_half_fov_q16;  // 1 / tan(yfov / 2), Q16
-    int32_t znear;                  // LU, > 0
+    int32_t znear;                  // CU, > 0
     // Bounding sphere of the mesh in the object frame: sets the depth range.
-    Vec3i bound_centre;  // LU
-    int32_t bound_radius;  // LU
+    Vec3i bound_centre;    // MU
+    int32_t bound_radius;  // MU
     uint8_t frame_count;
     int8_t mesh_frame, camera_frame, light_frame;
     FrameInit frames[kMaxFrames];

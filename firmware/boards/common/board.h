@@ -1,0 +1,18 @@
+// What the shared startup code and the boards' main programs share.
+#pragma once
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+// Board hooks (weak defaults in startup.c do nothing, then the CPU idles).
+void qr_board_fault(void);        // a fault or an unexpected exception
+void qr_board_exit(int status);   // main returned
+
+// Bytes of stack used so far (the painted stack's high-water mark).
+uint32_t qr_stack_used(void);
+
+#ifdef __cplusplus
+}
+#endif

@@ -1,0 +1,121 @@
+// Fixed-point routines against double: exhaustive where the input space is
+// 16 bits or less (or 2^20 for the pow table's Q20 input), dense sweeps
+// otherwise, each with an asserted maximum error.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "pow_table_gen.h"
+#include "qraster/fixmath.h"
+#include "qraster/framebuffer.h"
+#include "qraster/q.h"
+
+namespace {
+
+TEST(RshiftRound, ExhaustiveInt16AgainstDouble) {
+    for (int shift = 1; shift <= 15; ++shift)
+        for (int32_t v = -32768; v <= 32767; ++v) {
+            const double exact = std::floor(v / std::ldexp(1.0, shift) + 0.5);
+            ASSERT_EQ(qr::rshift_round(v, shift), static_cast<int32_t>(exact)) << v << " >> " << shift;
+        }
+}
+
+TEST(ColourStore, ExhaustiveQ16ToU8) {
+    // Every Q16 input from -2 to +4: clamp to [0, 1], then round(c * 255).
+    for (int32_t c = -(2 << 16); c <= (4 << 16); ++c) {
+        const double v = std::clamp(c / 65536.0, 0.0, 1.0) * 255.0;
+        ASSERT_EQ(qr::colour_to_u8(c), static_cast<int>(std::floor(v + 0.5))) << c;
+    }
+}
+
+TEST(ColourStore, Rgb565IsTheRoundedRgb888Value) {
+    for (int v = 0; v < 256; ++v) {
+        const uint16_t p = qr::rgb888_to_rgb565({static_cast<uint8_t>(v), static_cast<uint8_t>(v), static_cast<uint8_t>(v)});
+        EXPECT_EQ(p >> 11, static_cast<int>(std::lround(v * 31 / 255.0))) << v;
+        EXPECT_EQ((p >> 5) & 63, static_cast<int>(std::lround(v * 63 / 255.0))) << v;
+        EXPECT_EQ(p & 31, static_cast<int>(std::lround(v * 31 / 255.0))) << v;
+    }
+}
+
+TEST(Rsqrt, DenseSweepRelativeError) {
+    // x in [1/4, 1) as Q32; result Q30. Every 257th input plus the interval ends.
+    double worst = 0;
+    for (uint64_t x = 1ull << 30; x < (1ull << 32); x += 257) {
+        const double exact = 1.0 / std::sqrt(x / 4294967296.0);
+        const double got = qr::rsqrt_q30(static_cast<uint32_t>(x)) / 1073741824.0;
+        worst = std::max(worst, std::fabs(got - exact) / exact);
+    }
+    const double last = 1.0 / std::sqrt(0xFFFFFFFFu / 4294967296.0);
+    worst = std::max(worst, std::fabs(qr::rsqrt_q30(0xFFFFFFFFu) / 1073741824.0 - last) / last);
+    // 2 Newton steps from a 48-entry seed table: ~1e-8 (rounding of Q30 dominates).
+    EXPECT_LT(worst, 2e-8);
+}
+
+TEST(Normalize, RandomVectorsOfEveryMagnitude) {
+    std::mt19937 rng(7);
+    double worst = 0;
+    for (int bits = 1; bits <= 30; ++bits)
+        for (int i = 0; i < 3000; ++i) {
+            std::uniform_int_distribution<int32_t> d(-(1 << bits) + 1, (1 << bits) - 1);
+            const qr::Vec3i v{d(rng), d(rng), d(rng)};
+            if (v.x == 0 && v.y == 0 && v.z == 0) continue;
+            const double n = std::sqrt(double(v.x) * v.x + double(v.y) * v.y + double(v.z) * v.z);
+            const qr::Vec3i u = qr::normalize_unit(v);
+            const double s = std::ldexp(1.0, qr::kUnitFrac);
+            worst = std::max({worst, std::fabs(u.x / s - v.x / n), std::fabs(u.y / s - v.y / n), std::fabs(u.z / s - v.z / n)});
+        }
+    EXPECT_LT(worst, 4.0 / std::ldexp(1.0, std::min(qr::kUnitFrac, 26)));
+}
+
+TEST(Normalize, ZeroVectorGivesZero) {
+    const qr::Vec3i u = qr::normalize_unit({0, 0, 0});
+    EXPECT_EQ(u.x, 0);
+    EXPECT_EQ(u.y, 0);
+    EXPECT_EQ(u.z, 0);
+}
+
+TEST(Normalize, ExtremeComponents) {
+    for (const qr::Vec3i v : {qr::Vec3i{INT32_MAX, INT32_MAX, INT32_MAX}, qr::Vec3i{INT32_MIN + 1, 0, 0}, qr::Vec3i{1, 0, 0},
+                              qr::Vec3i{0, -1, 0}, qr::Vec3i{1, 1, 1}}) {
+        const qr::Vec3i u = qr::normalize_unit(v);
+        const double s = std::ldexp(1.0, qr::kUnitFrac);
+        const double len = std::sqrt(double(u.x) * u.x + double(u.y) * u.y + double(u.z) * u.z) / s;
+        EXPECT_NEAR(len, 1.0, 1e-7) << v.x << "," << v.y << "," << v.z;
+    }
+}
+
+class PowTable : public ::testing::TestWithParam<double> {};
+
+TEST_P(PowTable, WithinHalfALevelOverEveryQ20Input) {
+    const double s = GetParam();
+    const qr::host::PowTableData t = qr::host::make_pow_table(s);
+    // Measured independently of the generator's own check.
+    double worst = 0;
+    for (uint32_t x = 0; x <= qr::kPowOne; ++x) {
+        const double exact = std::pow(x / double(qr::kPowOne), s) * 255.0;
+        worst = std::max(worst, std::fabs(qr::pow_lookup(t.view(), int32_t(x)) / 65536.0 * 255.0 - exact));
+    }
+    EXPECT_LE(worst, 0.5) << "s = " << s;
+    // Sized from s: a table only as large as the exponent needs.
+    EXPECT_LE(t.values.size(), 128u) << "s = " << s;
+    EXPECT_GE(t.values.size(), 8u) << "s = " << s;
+    // Negative and over-one inputs are clamped, never wrap.
+    EXPECT_EQ(qr::pow_lookup(t.view(), -5), 0u);
+    EXPECT_EQ(qr::pow_lookup(t.view(), int32_t(qr::kPowOne) + 100), qr::pow_lookup(t.view(), int32_t(qr::kPowOne)));
+}
+
+INSTANTIATE_TEST_SUITE_P(Exponents, PowTable, ::testing::Values(1.0, 8.0, 32.0, 100.0, 127.0, 255.0, 1000.0));
+
+TEST(PowTable, PeakIsExactlyOne) {
+    for (double s : {100.0, 127.0, 255.0, 1000.0}) {
+        const qr::host::PowTableData t = qr::host::make_pow_table(s);
+        EXPECT_EQ(qr::pow_lookup(t.view(), int32_t(qr::kPowOne)), 65536u) << s;
+        // Just below the peak: within half a level of x^s.
+        const double x = (qr::kPowOne - 1) / double(qr::kPowOne);
+        EXPECT_NEAR(qr::pow_lookup(t.view(), int32_t(qr::kPowOne - 1)) / 65536.0 * 255.0, std::pow(x, s) * 255.0, 0.5) << s;
+    }
+}
+
+}  // namespace

@@ -1,0 +1,792 @@
+// load_gltf_scene on small glTF files written by the tests, and node_to_scene.
+#include "gltf_scene.h"
+#include "scene.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using qr::host::Scene;
+
+constexpr int kUByte = 5121, kUShort = 5123, kUInt = 5125, kFloat = 5126;
+const double kS = std::sqrt(0.5);  // sin and cos of 45 degrees
+
+// ------------------------------------------------------------ building files
+
+std::string base64(const std::vector<unsigned char>& d) {
+    static const char* abc = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (size_t i = 0; i < d.size(); i += 3) {
+        const uint32_t n = uint32_t{d[i]} << 16 | (i + 1 < d.size() ? uint32_t{d[i + 1]} << 8 : 0) |
+                           (i + 2 < d.size() ? uint32_t{d[i + 2]} : 0);
+        out += abc[n >> 18 & 63];
+        out += abc[n >> 12 & 63];
+        out += i + 1 < d.size() ? abc[n >> 6 & 63] : '=';
+        out += i + 2 < d.size() ? abc[n & 63] : '=';
+    }
+    return out;
+}
+
+void put32(std::vector<unsigned char>& out, uint32_t v) {
+    for (int b = 0; b < 4; ++b) out.push_back(static_cast<unsigned char>(v >> (8 * b)));
+}
+
+void write_bytes(const fs::path& p, const std::vector<unsigned char>& bytes) {
+    std::ofstream(p, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+}
+
+void write_text(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+// A glTF document plus its single binary buffer.
+struct Gltf {
+    json doc = {{"asset", {{"version", "2.0"}}},
+                {"scene", 0},
+                {"scenes", json::array({json{{"nodes", json::array({0})}}})},
+                {"nodes", json::array()},
+                {"meshes", json::array()},
+                {"accessors", json::array()},
+                {"bufferViews", json::array()}};
+    std::vector<unsigned char> bin;
+
+    int view(const void* data, size_t bytes, size_t stride = 0) {
+        while (bin.size() % 4) bin.push_back(0);
+        json v = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", bytes}};
+        if (stride) v["byteStride"] = stride;
+        const auto* p = static_cast<const unsigned char*>(data);
+        bin.insert(bin.end(), p, p + bytes);
+        doc["bufferViews"].push_back(v);
+        return static_cast<int>(doc["bufferViews"].size()) - 1;
+    }
+    int accessor(int view, int component, const char* type, size_t count, size_t offset = 0) {
+        doc["accessors"].push_back({{"bufferView", view},
+                                    {"componentType", component},
+                                    {"type", type},
+                                    {"count", count},
+                                    {"byteOffset", offset}});
+        return static_cast<int>(doc["accessors"].size()) - 1;
+    }
+    int vec3(const std::vector<float>& xyz) {
+        return accessor(view(xyz.data(), xyz.size() * sizeof(float)), kFloat, "VEC3", xyz.size() / 3);
+    }
+    template <class T>
+    int indices(const std::vector<T>& v, int component) {
+        return accessor(view(v.data(), v.size() * sizeof(T)), component, "SCALAR", v.size());
+    }
+    int node(const json& n) {
+        doc["nodes"].push_back(n);
+        return static_cast<int>(doc["nodes"].size()) - 1;
+    }
+    int mesh(const json& primitives, const std::string& name = "mesh") {
+        doc["meshes"].push_back({{"name", name}, {"primitives", primitives}});
+        return static_cast<int>(doc["meshes"].size()) - 1;
+    }
+    void light(const json& l) {
+        doc["extensionsUsed"] = json::array({"KHR_lights_punctual"});
+        doc["extensions"]["KHR_lights_punctual"]["lights"].push_back(l);
+    }
+    json buffer(const std::string& uri) const { return {{"uri", uri}, {"byteLength", bin.size()}}; }
+
+    // .gltf with the buffer as an external file next to it.
+    std::string write(const fs::path& path) {
+        doc["buffers"] = json::array({buffer(path.stem().string() + ".bin")});
+        write_bytes(fs::path(path).replace_extension(".bin"), bin);
+        write_text(path, doc.dump(2));
+        return path.string();
+    }
+    // .gltf with the buffer as a data: URI.
+    std::string write_embedded(const fs::path& path) {
+        doc["buffers"] = json::array({buffer("data:application/octet-stream;base64," + base64(bin))});
+        write_text(path, doc.dump());
+        return path.string();
+    }
+    std::vector<unsigned char> glb() {
+        doc["buffers"] = json::array({json{{"byteLength", bin.size()}}});
+        std::string text = doc.dump();
+        while (text.size() % 4) text += ' ';
+        std::vector<unsigned char> chunk = bin;
+        while (chunk.size() % 4) chunk.push_back(0);
+        std::vector<unsigned char> out;
+        put32(out, 0x46546C67);
+        put32(out, 2);
+        put32(out, static_cast<uint32_t>(12 + 8 + text.size() + 8 + chunk.size()));
+        put32(out, static_cast<uint32_t>(text.size()));
+        put32(out, 0x4E4F534A);
+        out.insert(out.end(), text.begin(), text.end());
+        put32(out, static_cast<uint32_t>(chunk.size()));
+        put32(out, 0x004E4942);
+        out.insert(out.end(), chunk.begin(), chunk.end());
+        return out;
+    }
+};
+
+json primitive(int position, int indices = -1, int mode = 4) {
+    json p = {{"attributes", {{"POSITION", position}}}, {"mode", mode}};
+    if (indices >= 0) p["indices"] = indices;
+    return p;
+}
+
+// Root "scene" -> "tri" with one triangle in the z = 0 plane.
+Gltf triangle_scene() {
+    Gltf g;
+    const int pos = g.vec3({0, 0, 0, 1, 0, 0, 0, 1, 0});
+    g.mesh(json::array({primitive(pos, g.indices<uint16_t>({0, 1, 2}, kUShort))}), "tri");
+    g.node({{"name", "scene"}, {"children", {1}}});
+    g.node({{"name", "tri"}, {"mesh", 0}});
+    return g;
+}
+
+// ------------------------------------------------------------ checks
+
+class GltfScene : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir = fs::path(::testing::TempDir()) /
+              ("qr_gltf_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+               std::to_string(getpid()));  // unique even when two builds run their tests at once
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+    }
+    void TearDown() override { fs::remove_all(dir); }
+    fs::path file(const std::string& name) const { return dir / name; }
+
+    fs::path dir;
+};
+
+// The SceneError message, or a marker when loading succeeds.
+std::string error_of(const std::string& path) {
+    try {
+        qr::host::load_gltf_scene(path);
+    } catch (const qr::host::SceneError& e) {
+        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+        return e.what();
+    }
+    return "(loaded without error)";
+}
+
+bool has_notice(const Scene& s, const std::string& text) {
+    return std::find(s.notices.begin(), s.notices.end(), text) != s.notices.end();
+}
+
+std::string all_notices(const Scene& s) {
+    std::string out;
+    for (const auto& n : s.notices) out += "\n  " + n;
+    return out;
+}
+
+void expect_near(glm::dvec3 a, glm::dvec3 b, double tol = 1e-12) {
+    EXPECT_NEAR(a.x, b.x, tol);
+    EXPECT_NEAR(a.y, b.y, tol);
+    EXPECT_NEAR(a.z, b.z, tol);
+}
+
+void expect_near(const glm::dmat4& a, const glm::dmat4& b) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) EXPECT_NEAR(a[c][r], b[c][r], 1e-12) << "column " << c << " row " << r;
+}
+
+glm::dmat4 rigid(glm::dvec3 x, glm::dvec3 y, glm::dvec3 z, glm::dvec3 t) {
+    return glm::dmat4(glm::dvec4(x, 0), glm::dvec4(y, 0), glm::dvec4(z, 0), glm::dvec4(t, 1));
+}
+
+const std::vector<glm::dvec3> kQuad = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+
+template <class T>
+void check_quad_with_indices(const fs::path& path, int component) {
+    Gltf g;
+    const int pos = g.vec3({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0});
+    g.mesh(json::array({primitive(pos, g.indices<T>({0, 1, 2, 0, 2, 3}, component))}));
+    g.node({{"name", "quad"}, {"mesh", 0}});
+    const Scene s = qr::host::load_gltf_scene(g.write(path));
+    EXPECT_EQ(s.mesh.indices, (std::vector<uint32_t>{0, 1, 2, 0, 2, 3}));
+    EXPECT_EQ(s.mesh.positions, kQuad);
+    for (const auto& n : s.mesh.normals) expect_near(n, {0, 0, 1});
+}
+
+// ------------------------------------------------------------ valid files
+
+TEST_F(GltfScene, UnsignedByteIndices) { check_quad_with_indices<uint8_t>(file("a.gltf"), kUByte); }
+TEST_F(GltfScene, UnsignedShortIndices) { check_quad_with_indices<uint16_t>(file("a.gltf"), kUShort); }
+TEST_F(GltfScene, UnsignedIntIndices) { check_quad_with_indices<uint32_t>(file("a.gltf"), kUInt); }
+
+TEST_F(GltfScene, NonIndexedPrimitiveGetsSequentialIndices) {
+    Gltf g;
+    g.mesh(json::array({primitive(g.vec3({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 1, 1, 0, 0, 1, 0}))}));
+    g.node({{"name", "quad"}, {"mesh", 0}});
+    const Scene s = qr::host::load_gltf_scene(g.write_embedded(file("a.gltf")));
+    EXPECT_EQ(s.mesh.indices, (std::vector<uint32_t>{0, 1, 2, 3, 4, 5}));
+}
+
+TEST_F(GltfScene, PrimitivesAreMergedWithOffsetIndices) {
+    Gltf g;
+    const int a = g.vec3({0, 0, 0, 1, 0, 0, 0, 1, 0});
+    const int b = g.vec3({5, 0, 0, 6, 0, 0, 5, 1, 0});
+    const int idx = g.indices<uint8_t>({2, 0, 1}, kUByte);
+    g.mesh(json::array({primitive(a, idx), primitive(b, idx)}));
+    g.node({{"name", "two"}, {"mesh", 0}});
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    EXPECT_EQ(s.mesh.indices, (std::vector<uint32_t>{2, 0, 1, 5, 3, 4}));
+    ASSERT_EQ(s.mesh.positions.size(), 6u);
+    EXPECT_EQ(s.mesh.positions[3], glm::dvec3(5, 0, 0));
+}
+
+TEST_F(GltfScene, TriangleStripBecomesCounterClockwiseTriangles) {
+    Gltf g;
+    const int pos = g.vec3({0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 0, 2, 0});
+    g.mesh(json::array({primitive(pos, g.indices<uint16_t>({0, 1, 2, 3, 4}, kUShort), 5)}));
+    g.node({{"name", "strip"}, {"mesh", 0}});
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    // glTF spec 3.7.2.1: odd triangles are (v_i, v_i+2, v_i+1).
+    EXPECT_EQ(s.mesh.indices, (std::vector<uint32_t>{0, 1, 2, 1, 3, 2, 2, 3, 4}));
+    for (const auto& n : s.mesh.normals) expect_near(n, {0, 0, 1});  // all front-facing +z
+}
+
+TEST_F(GltfScene, TriangleFanBecomesTriangles) {
+    Gltf g;
+    const int pos = g.vec3({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, -1, 1, 0});
+    g.mesh(json::array({primitive(pos, g.indices<uint32_t>({0, 1, 2, 3, 4}, kUInt), 6)}));
+    g.node({{"name", "fan"}, {"mesh", 0}});
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    // glTF spec 3.7.2.1: (v_i+1, v_i+2, v_0).
+    EXPECT_EQ(s.mesh.indices, (std::vector<uint32_t>{1, 2, 0, 2, 3, 0, 3, 4, 0}));
+    for (const auto& n : s.mesh.normals) expect_near(n, {0, 0, 1});
+}
+
+// Two triangles sharing the edge v0-v1: area 2 facing +z, area 1 facing +y.
+Gltf tent() {
+    Gltf g;
+    const int pos = g.vec3({0, 0, 0, 2, 0, 0, 0, 2, 0, 0, 0, 1});
+    g.mesh(json::array({primitive(pos, g.indices<uint16_t>({0, 1, 2, 0, 3, 1}, kUShort))}));
+    g.node({{"name", "tent"}, {"mesh", 0}});
+    return g;
+}
+
+TEST_F(GltfScene, NormalsComputedAreaWeightedWhenAbsent) {
+    Gltf g = tent();
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    ASSERT_EQ(s.mesh.normals.size(), 4u);
+    const glm::dvec3 shared = glm::dvec3(0, 1, 2) / std::sqrt(5.0);
+    expect_near(s.mesh.normals[0], shared);
+    expect_near(s.mesh.normals[1], shared);
+    expect_near(s.mesh.normals[2], {0, 0, 1});
+    expect_near(s.mesh.normals[3], {0, 1, 0});
+    EXPECT_TRUE(has_notice(s, "meshes[0]: 1 primitive without NORMAL: computed smooth area-weighted normals"))
+        << all_notices(s);
+}
+
+TEST_F(GltfScene, ZeroLengthNormalReplacedBySmoothNormal) {
+    Gltf g = tent();
+    g.doc["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = g.vec3({0, 0, 0, 0, 0, 2, 0, 0, 1, 0, 1, 0});
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    expect_near(s.mesh.normals[0], glm::dvec3(0, 1, 2) / std::sqrt(5.0));
+    expect_near(s.mesh.normals[1], {0, 0, 1});  // from the file, renormalised
+    EXPECT_TRUE(has_notice(s, "meshes[0]: 1 zero-length normal replaced by computed smooth normals")) << all_notices(s);
+}
+
+TEST_F(GltfScene, DegenerateTrianglesDropped) {
+    Gltf g;
+    const int pos = g.vec3({0, 0, 0, 1, 0, 0, 0, 1, 0, 3, 0, 0});
+    g.mesh(json::array({primitive(pos, g.indices<uint16_t>({0, 1, 3, 0, 1, 2, 2, 2, 1}, kUShort))}));
+    g.node({{"name", "d"}, {"mesh", 0}});
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    EXPECT_EQ(s.mesh.indices, (std::vector<uint32_t>{0, 1, 2}));
+    EXPECT_TRUE(has_notice(s, "meshes[0]: dropped 2 degenerate (zero-area) triangles")) << all_notices(s);
+}
+
+TEST_F(GltfScene, DefaultCameraFramesMeshAndDefaultLight) {
+    Gltf g;
+    const int pos = g.vec3({0, 0, 0, 2, 0, 0, 0, 2, 0});
+    g.mesh(json::array({primitive(pos)}));
+    g.node({{"name", "scene"}, {"translation", {10, 0, 0}}, {"children", {1}}});
+    g.node({{"name", "tri"}, {"mesh", 0}});
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    ASSERT_EQ(s.nodes.size(), 4u);
+    EXPECT_TRUE(has_notice(s, "no camera: using a default camera framing the mesh")) << all_notices(s);
+    EXPECT_TRUE(has_notice(s, "no light: using the seed's light at (0,30,0) in the scene frame")) << all_notices(s);
+
+    // Bounding box centre (11, 1, 0) in the scene frame; every vertex is sqrt(2) from it.
+    const qr::host::Node& cam = s.nodes[static_cast<size_t>(s.camera.node)];
+    const double r = std::sqrt(2.0), d = 1.1 * r / std::sin(0.25);
+    EXPECT_EQ(cam.parent, -1);
+    EXPECT_EQ(s.camera.yfov, 0.5);
+    EXPECT_NEAR(s.camera.znear, 0.5 * (d - r), 1e-12);
+    expect_near(cam.translation, {11, 1, d});
+    EXPECT_EQ(cam.rotation, glm::dquat(1, 0, 0, 0));
+
+    const qr::host::Node& light = s.nodes[static_cast<size_t>(s.light.node)];
+    EXPECT_EQ(light.name, "light");
+    EXPECT_EQ(light.parent, -1);
+    EXPECT_EQ(light.translation, glm::dvec3(0, 30, 0));
+    EXPECT_EQ(s.light.color, glm::dvec3(1, 1, 1));
+}
+
+// glTF nodes listed out of hierarchy order: [tri, cam, scene, arm].
+Gltf hierarchy() {
+    Gltf g;
+    const int pos = g.vec3({0, 0, 0, 1, 0, 0, 0, 1, 0});
+    g.mesh(json::array({primitive(pos)}));
+    g.doc["scenes"][0]["nodes"] = {2};
+    g.node({{"name", "tri"}, {"mesh", 0}, {"translation", {0, 1, 0}}});
+    // 90 degrees about Y, then (0, 0, 5); column-major.
+    g.node({{"name", "cam"}, {"camera", 0}, {"matrix", {0, 0, -1, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 5, 1}}});
+    g.node({{"name", "scene"}, {"translation", {1, 2, 3}}, {"rotation", {0, 0, kS, kS}}, {"children", {3, 1}}});
+    g.node({{"name", "arm"}, {"translation", {1, 0, 0}}, {"rotation", {kS, 0, 0, kS}}, {"children", {0}}});
+    g.doc["cameras"] = json::array(
+        {json{{"type", "perspective"}, {"perspective", {{"yfov", 0.6}, {"znear", 0.25}, {"aspectRatio", 2}}}}});
+    return g;
+}
+
+TEST_F(GltfScene, NodeHierarchyInPreOrderWithParents) {
+    Gltf g = hierarchy();
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    ASSERT_EQ(s.nodes.size(), 5u);  // + the default light
+    const std::vector<std::pair<std::string, int>> expected = {
+        {"scene", -1}, {"arm", 0}, {"tri", 1}, {"cam", 0}, {"light", -1}};
+    for (size_t i = 0; i < expected.size(); ++i) {
+        EXPECT_EQ(s.nodes[i].name, expected[i].first);
+        EXPECT_EQ(s.nodes[i].parent, expected[i].second);
+    }
+    EXPECT_EQ(s.mesh_node, 2);
+    EXPECT_EQ(s.camera.node, 3);
+    EXPECT_EQ(s.camera.yfov, 0.6);
+    EXPECT_EQ(s.camera.znear, 0.25);
+}
+
+TEST_F(GltfScene, NodeToSceneMatchesHandComputedTransforms) {
+    Gltf g = hierarchy();
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    // Rz90 (x,y,z)->(-y,x,z), Rx90 (x,y,z)->(x,-z,y), Ry90 (x,y,z)->(z,y,-x).
+    // tri: Rz*Rx, t = Rz*(Rx*(0,1,0) + (1,0,0)) + (1,2,3) = (1,3,4).
+    expect_near(qr::host::node_to_scene(s, 2), rigid({0, 1, 0}, {0, 0, 1}, {1, 0, 0}, {1, 3, 4}));
+    // cam: Rz*Ry, t = Rz*(0,0,5) + (1,2,3) = (1,2,8).
+    expect_near(qr::host::node_to_scene(s, 3), rigid({0, 0, -1}, {-1, 0, 0}, {0, 1, 0}, {1, 2, 8}));
+    expect_near(qr::host::node_to_scene(s, -1), glm::dmat4(1.0));
+    // (1,2,3) in tri's frame is (4,4,6) in the scene frame, (2,-3,2) in cam's.
+    expect_near(qr::host::express_point(s, 2, -1, {1, 2, 3}), {4, 4, 6});
+    expect_near(qr::host::express_point(s, 2, 3, {1, 2, 3}), {2, -3, 2});
+    expect_near(qr::host::express_point(s, 3, 2, {2, -3, 2}), {1, 2, 3});
+    expect_near(qr::host::express_direction(s, 2, -1, {1, 0, 0}), {0, 1, 0});
+    EXPECT_THROW(qr::host::node_to_scene(s, 5), std::out_of_range);
+}
+
+TEST_F(GltfScene, NodeToSceneDetectsCycle) {
+    Scene s;
+    s.nodes = {qr::host::Node{"a", 1}, qr::host::Node{"b", 0}};
+    EXPECT_THROW(qr::host::node_to_scene(s, 0), std::invalid_argument);
+}
+
+TEST_F(GltfScene, ScaleOnMeshNodeBakedIntoPositionsAndNormals) {
+    Gltf g = triangle_scene();
+    g.doc["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = g.vec3({1, 1, 1, 1, 1, 1, 1, 1, 1});
+    g.doc["nodes"][1]["scale"] = {2, 3, 4};
+    g.doc["nodes"][1]["rotation"] = {0, 0, kS, kS};
+    g.doc["nodes"][1]["translation"] = {1, 1, 1};
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    EXPECT_EQ(s.mesh.positions, (std::vector<glm::dvec3>{{0, 0, 0}, {2, 0, 0}, {0, 3, 0}}));
+    const glm::dvec3 n = glm::normalize(glm::dvec3(1.0 / 2, 1.0 / 3, 1.0 / 4));  // inverse transpose of the scale
+    for (const auto& v : s.mesh.normals) expect_near(v, n);
+    expect_near(qr::host::node_to_scene(s, 1), rigid({0, 1, 0}, {-1, 0, 0}, {0, 0, 1}, {1, 1, 1}));
+}
+
+TEST_F(GltfScene, NonRigidMatrixOnMeshNodeBaked) {
+    Gltf g = triangle_scene();
+    g.doc["nodes"][1]["matrix"] = {2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 1, 0, 0, 1};
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    EXPECT_EQ(s.mesh.positions, (std::vector<glm::dvec3>{{0, 0, 0}, {2, 0, 0}, {0, 2, 0}}));
+    EXPECT_EQ(s.nodes[1].rotation, glm::dquat(1, 0, 0, 0));
+    EXPECT_EQ(s.nodes[1].translation, glm::dvec3(1, 0, 0));
+}
+
+TEST_F(GltfScene, MirroringScaleKeepsTrianglesCounterClockwise) {
+    Gltf g = triangle_scene();
+    g.doc["nodes"][1]["scale"] = {-1, 1, 1};
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    EXPECT_EQ(s.mesh.positions, (std::vector<glm::dvec3>{{0, 0, 0}, {-1, 0, 0}, {0, 1, 0}}));
+    EXPECT_EQ(s.mesh.indices, (std::vector<uint32_t>{0, 2, 1}));
+    for (const auto& v : s.mesh.normals) expect_near(v, {0, 0, 1});
+}
+
+TEST_F(GltfScene, PointLightColourTimesIntensity) {
+    Gltf g = triangle_scene();
+    g.light({{"type", "point"}, {"color", {1, 0.5, 0.25}}, {"intensity", 2}});
+    g.doc["nodes"][0]["children"] = {1, 2};
+    g.node({{"name", "lamp"}, {"translation", {0, 5, 0}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    EXPECT_EQ(s.light.node, 2);
+    EXPECT_EQ(s.light.color, glm::dvec3(2, 1, 0.5));
+    expect_near(qr::host::express_point(s, s.light.node, -1, {0, 0, 0}), {0, 5, 0});
+    EXPECT_FALSE(has_notice(s, "no light: using the seed's light at (0,30,0) in the scene frame"));
+}
+
+TEST_F(GltfScene, SpotLightTreatedAsPointLight) {
+    Gltf g = triangle_scene();
+    g.light({{"type", "spot"}, {"spot", json::object()}});
+    g.doc["nodes"][1]["extensions"] = {{"KHR_lights_punctual", {{"light", 0}}}};
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    EXPECT_EQ(s.light.node, 1);
+    EXPECT_EQ(s.light.color, glm::dvec3(1, 1, 1));
+    EXPECT_TRUE(has_notice(s,
+                           "extensions.KHR_lights_punctual.lights[0]: spot light treated as a point light at the "
+                           "origin of node \"tri\""))
+        << all_notices(s);
+}
+
+TEST_F(GltfScene, PhongMaterialFromExtras) {
+    Gltf g = triangle_scene();
+    g.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    g.doc["materials"] = json::array({json{{"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.6, 0.4, 1}}}},
+                                           {"extras",
+                                            {{"phong",
+                                              {{"ka", 0.2},
+                                               {"kd", 0.5},
+                                               {"ks", 0.25},
+                                               {"shininess", 32},
+                                               {"ambient", {0.1, 0.2, 0.3}},
+                                               {"specular", {0.9, 0.8, 0.7}}}}}}}});
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    EXPECT_EQ(s.material.Cd, glm::dvec3(0.8, 0.6, 0.4));
+    EXPECT_EQ(s.material.Ca, glm::dvec3(0.1, 0.2, 0.3));
+    EXPECT_EQ(s.material.Cs, glm::dvec3(0.9, 0.8, 0.7));
+    EXPECT_EQ(s.material.ka, 0.2);
+    EXPECT_EQ(s.material.kd, 0.5);
+    EXPECT_EQ(s.material.ks, 0.25);
+    EXPECT_EQ(s.material.shininess, 32);
+}
+
+TEST_F(GltfScene, PhongDefaultsAndAmbientFromBaseColour) {
+    Gltf g = triangle_scene();
+    g.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    g.doc["materials"] = json::array({json{{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.25, 1, 1}}}}}});
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    const qr::host::Material defaults;
+    EXPECT_EQ(s.material.Cd, glm::dvec3(0.5, 0.25, 1));
+    EXPECT_EQ(s.material.Ca, s.material.Cd);
+    EXPECT_EQ(s.material.Cs, defaults.Cs);
+    EXPECT_EQ(s.material.ka, defaults.ka);
+    EXPECT_EQ(s.material.kd, defaults.kd);
+    EXPECT_EQ(s.material.ks, defaults.ks);
+    EXPECT_EQ(s.material.shininess, defaults.shininess);
+    EXPECT_TRUE(
+        has_notice(s, "materials[0]: no extras.phong: the seed's Phong coefficients, ambient colour = base colour"))
+        << all_notices(s);
+}
+
+TEST_F(GltfScene, FirstOfSeveralMeshNodesUsed) {
+    Gltf g = triangle_scene();
+    g.mesh(json::array({primitive(0)}), "second");
+    g.doc["nodes"][0]["children"] = {1, 2};
+    g.node({{"name", "other"}, {"mesh", 1}, {"scale", {3, 3, 3}}});  // scale on an ignored leaf does not matter
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    EXPECT_EQ(s.mesh_node, 1);
+    EXPECT_TRUE(
+        has_notice(s, "using meshes[0] \"tri\" of node \"tri\"; 1 other mesh node ignored (the file has 2 meshes)"))
+        << all_notices(s);
+    EXPECT_TRUE(has_notice(s, "nodes[2] \"other\": scale (3, 3, 3) ignored (nothing rendered depends on it)"))
+        << all_notices(s);
+}
+
+TEST_F(GltfScene, ImagesAndTexturesIgnoredAndNeverRead) {
+    Gltf g = triangle_scene();
+    write_text(file("tex.png"), "not really a png");
+    g.doc["images"] = json::array({json{{"uri", "tex.png"}}});
+    g.doc["textures"] = json::array({json{{"source", 0}}});
+    const Scene s = qr::host::load_gltf_scene(g.write(file("a.gltf")));
+    EXPECT_TRUE(has_notice(s, "ignored: 1 texture, 1 image")) << all_notices(s);
+    // Our file-system callback refused the image, so tinygltf could not find it.
+    EXPECT_TRUE(has_notice(s, "tinygltf: File not found : tex.png")) << all_notices(s);
+}
+
+TEST_F(GltfScene, BinaryGlbLoads) {
+    Gltf g = triangle_scene();
+    write_bytes(file("a.glb"), g.glb());
+    const Scene s = qr::host::load_gltf_scene(file("a.glb").string());
+    EXPECT_EQ(s.mesh.positions, (std::vector<glm::dvec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}));
+    EXPECT_EQ(s.mesh.indices, (std::vector<uint32_t>{0, 1, 2}));
+}
+
+TEST_F(GltfScene, BunnyAsset) {
+    const std::string path = std::string(QR_SOURCE_DIR) + "/assets/bunny.gltf";
+    if (!fs::exists(path)) GTEST_SKIP() << path << " does not exist yet";
+    const Scene s = qr::host::load_gltf_scene(path);
+    EXPECT_GT(s.mesh.positions.size(), 1000u);
+    EXPECT_GT(s.mesh.indices.size() / 3, 1000u);
+    ASSERT_GE(s.light.node, 0);
+    expect_near(qr::host::express_point(s, s.light.node, -1, {0, 0, 0}), {0, 30, 0});
+    EXPECT_FALSE(has_notice(s, "no camera: using a default camera framing the mesh"));
+}
+
+// ------------------------------------------------------------ errors
+
+TEST_F(GltfScene, ErrorEmptyFile) {
+    write_text(file("empty.gltf"), "");
+    EXPECT_EQ(error_of(file("empty.gltf").string()), file("empty.gltf").string() + ": file: empty file (0 bytes)");
+}
+
+TEST_F(GltfScene, ErrorMissingFile) {
+    EXPECT_EQ(error_of(file("none.gltf").string()), file("none.gltf").string() + ": file: no such file");
+}
+
+TEST_F(GltfScene, ErrorInvalidJson) {
+    write_text(file("bad.gltf"), "{\"asset\": {\"version\": \"2.0\"},\n \"nodes\": [");
+    const std::string e = error_of(file("bad.gltf").string());
+    EXPECT_EQ(e.rfind(file("bad.gltf").string() + ": JSON: [json.exception.parse_error.101] parse error at line 2", 0),
+              0u)
+        << e;
+}
+
+TEST_F(GltfScene, ErrorTruncatedGlb) {
+    Gltf g = triangle_scene();
+    std::vector<unsigned char> bytes = g.glb();
+    const size_t full = bytes.size();
+    bytes.resize(full - 10);
+    write_bytes(file("t.glb"), bytes);
+    EXPECT_EQ(error_of(file("t.glb").string()),
+              file("t.glb").string() + ": GLB header: truncated: the header declares " + std::to_string(full) +
+                  " bytes, the file has " + std::to_string(full - 10));
+}
+
+TEST_F(GltfScene, ErrorGlbShorterThanHeader) {
+    write_bytes(file("t.glb"), {'g', 'l', 'T', 'F', 2, 0});
+    EXPECT_EQ(error_of(file("t.glb").string()),
+              file("t.glb").string() + ": GLB header: truncated: 6 bytes, the header needs 12");
+}
+
+TEST_F(GltfScene, ErrorGlbBadChunkLength) {
+    Gltf g = triangle_scene();
+    std::vector<unsigned char> bytes = g.glb();
+    bytes[12] = bytes[13] = bytes[14] = 0xff;  // JSON chunk length 0x??ffffff
+    bytes[15] = 0x00;
+    write_bytes(file("c.glb"), bytes);
+    EXPECT_EQ(error_of(file("c.glb").string()), file("c.glb").string() + ": GLB chunk 0: bad chunk length 16777215: " +
+                                                    std::to_string(bytes.size() - 20) + " bytes follow its header");
+}
+
+TEST_F(GltfScene, ErrorIndexOutOfRange) {
+    Gltf g;
+    const int pos = g.vec3({0, 0, 0, 1, 0, 0, 0, 1, 0});
+    g.mesh(json::array({primitive(pos, g.indices<uint32_t>({0, 1, 2}, kUInt)),
+                        primitive(pos, g.indices<uint32_t>({0, 1, 7}, kUInt))}));
+    g.node({{"name", "tri"}, {"mesh", 0}});
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path), path + ": meshes[0].primitives[1].indices: index 7 out of range (3 vertices)");
+}
+
+TEST_F(GltfScene, ErrorAccessorOverrunsItsView) {
+    Gltf g = triangle_scene();
+    g.doc["accessors"][0]["count"] = 4;  // the view holds 3 VEC3
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(
+        error_of(path),
+        path +
+            ": accessors[0]: 4 elements of 12 bytes, stride 12, from byteOffset 0 overrun bufferViews[0] (36 bytes)");
+}
+
+TEST_F(GltfScene, ErrorViewOverrunsBuffer) {
+    Gltf g = triangle_scene();
+    g.doc["bufferViews"][1]["byteLength"] = 100;
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path), path + ": bufferViews[1]: byteOffset 36 + byteLength 100 overruns buffers[0] (42 bytes)");
+}
+
+TEST_F(GltfScene, ErrorStrideSmallerThanElement) {
+    Gltf g = triangle_scene();
+    g.doc["bufferViews"][0]["byteStride"] = 8;
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path),
+              path + ": bufferViews[0].byteStride: stride 8 is smaller than the 12-byte elements of accessors[0]");
+}
+
+TEST_F(GltfScene, ErrorFloatIndices) {
+    Gltf g = triangle_scene();
+    g.doc["accessors"][1]["componentType"] = kFloat;
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path),
+              path +
+                  ": meshes[0].primitives[0].indices: accessors[1] has component type FLOAT; indices must "
+                  "be UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+}
+
+TEST_F(GltfScene, ErrorPointsPrimitive) {
+    Gltf g = triangle_scene();
+    g.doc["meshes"][0]["primitives"][0]["mode"] = 0;
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path), path +
+                                  ": meshes[0].primitives[0]: mode POINTS (0) is not supported: only TRIANGLES, "
+                                  "TRIANGLE_STRIP and TRIANGLE_FAN");
+}
+
+TEST_F(GltfScene, ErrorTriangleCountNotMultipleOfThree) {
+    Gltf g;
+    const int pos = g.vec3({0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0});
+    g.mesh(json::array({primitive(pos)}));
+    g.node({{"name", "tri"}, {"mesh", 0}});
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path),
+              path + ": meshes[0].primitives[0]: 4 indices do not form whole triangles (not a multiple of 3)");
+}
+
+TEST_F(GltfScene, ErrorNanPosition) {
+    Gltf g;
+    const int pos = g.vec3({0, 0, 0, 1, std::numeric_limits<float>::quiet_NaN(), 0, 0, 1, 0});
+    g.mesh(json::array({primitive(pos)}));
+    g.node({{"name", "tri"}, {"mesh", 0}});
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path),
+              path + ": meshes[0].primitives[0].attributes.POSITION: accessors[0] element 1 is not finite (1, nan, 0)");
+}
+
+TEST_F(GltfScene, ErrorInfiniteNormal) {
+    Gltf g = triangle_scene();
+    g.doc["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] =
+        g.vec3({0, 0, 1, 0, 0, 1, 0, 0, std::numeric_limits<float>::infinity()});
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path),
+              path + ": meshes[0].primitives[0].attributes.NORMAL: accessors[2] element 2 is not finite (0, 0, inf)");
+}
+
+TEST_F(GltfScene, ErrorOnlyDegenerateTriangles) {
+    Gltf g;
+    g.mesh(json::array({primitive(g.vec3({0, 0, 0, 1, 0, 0, 2, 0, 0}))}));
+    g.node({{"name", "line"}, {"mesh", 0}});
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path), path + ": meshes[0]: no triangles left after dropping 1 degenerate triangle");
+}
+
+TEST_F(GltfScene, ErrorUriWithDotDot) {
+    Gltf g = triangle_scene();
+    fs::create_directories(file("sub"));
+    g.write(file("outside.gltf"));  // a real outside.bin, so only the check can stop the read
+    g.doc["buffers"] = json::array({g.buffer("../outside.bin")});
+    write_text(file("sub/x.gltf"), g.doc.dump());
+    const std::string path = file("sub/x.gltf").string();
+    EXPECT_EQ(error_of(path), path +
+                                  ": buffers[0].uri: \"../outside.bin\" has a '..' component; only files inside the "
+                                  "scene file's folder are read");
+    g.doc["buffers"] = json::array({g.buffer("%2e%2E/outside.bin")});  // tinygltf decodes %XX
+    write_text(file("sub/x.gltf"), g.doc.dump());
+    EXPECT_EQ(error_of(path),
+              path +
+                  ": buffers[0].uri: \"%2e%2E/outside.bin\" has a '..' component; only files inside the "
+                  "scene file's folder are read");
+}
+
+TEST_F(GltfScene, ErrorAbsoluteUri) {
+    Gltf g = triangle_scene();
+    const std::string bin = fs::absolute(file("x.bin")).string();
+    g.write(file("x.gltf"));
+    g.doc["buffers"] = json::array({g.buffer(bin)});
+    write_text(file("x.gltf"), g.doc.dump());
+    EXPECT_EQ(
+        error_of(file("x.gltf").string()),
+        file("x.gltf").string() + ": buffers[0].uri: \"" + bin +
+            "\" is an absolute path or has a URI scheme; only relative paths inside the scene file's folder are read");
+}
+
+TEST_F(GltfScene, ErrorUriThroughSymlinkOutside) {
+    Gltf g = triangle_scene();
+    fs::create_directories(file("sub"));
+    g.write(file("outside.gltf"));
+    fs::create_symlink(fs::absolute(file("outside.bin")), file("sub/link.bin"));
+    g.doc["buffers"] = json::array({g.buffer("link.bin")});
+    write_text(file("sub/x.gltf"), g.doc.dump());
+    const std::string path = file("sub/x.gltf").string();
+    EXPECT_EQ(error_of(path),
+              path + ": buffers[0].uri: \"link.bin\" resolves outside the scene file's folder (symbolic link?)");
+}
+
+TEST_F(GltfScene, ErrorHugeByteLength) {
+    Gltf g = triangle_scene();
+    const std::string path = g.write_embedded(file("x.gltf"));
+    g.doc["buffers"][0]["byteLength"] = 300000000;
+    write_text(path, g.doc.dump());
+    EXPECT_EQ(error_of(path), path + ": buffers[0].byteLength: 300000000 bytes exceeds the limit of 256 MiB");
+}
+
+TEST_F(GltfScene, ErrorScaleOnNonMeshNode) {
+    Gltf g = triangle_scene();
+    g.doc["nodes"][0]["scale"] = {2, 2, 2};
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path),
+              path +
+                  ": nodes[0]: scale (2, 2, 2) on node \"scene\": only the mesh node, without children, may "
+                  "be scaled (frames are rigid)");
+}
+
+TEST_F(GltfScene, ErrorMessageEscapesControlCharactersFromTheFile) {
+    Gltf g = triangle_scene();
+    g.doc["nodes"][0]["scale"] = {2, 2, 2};
+    g.doc["nodes"][0]["name"] = "evil\x1b[31m\nname";
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path), path +
+                                  ": nodes[0]: scale (2, 2, 2) on node \"evil\\x1b[31m; name\": only the mesh node, "
+                                  "without children, may be scaled (frames are rigid)");
+}
+
+TEST_F(GltfScene, ErrorNonRigidMatrixOnNonMeshNode) {
+    Gltf g = triangle_scene();
+    g.doc["nodes"][0]["matrix"] = {2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path),
+              path +
+                  ": nodes[0].matrix: is not rigid (orthonormal within 1e-6); only the mesh node without "
+                  "children may be scaled");
+}
+
+TEST_F(GltfScene, ErrorOrthographicCamera) {
+    Gltf g = triangle_scene();
+    g.doc["cameras"] = json::array(
+        {json{{"type", "orthographic"}, {"orthographic", {{"xmag", 1}, {"ymag", 1}, {"zfar", 10}, {"znear", 0.1}}}}});
+    g.doc["nodes"][0]["children"] = {1, 2};
+    g.node({{"name", "cam"}, {"camera", 0}});
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path),
+              path + ": cameras[0]: orthographic camera (node \"cam\") is not supported: perspective only");
+}
+
+TEST_F(GltfScene, ErrorShininessOutOfRange) {
+    Gltf g = triangle_scene();
+    g.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    g.doc["materials"] = json::array({json{{"extras", {{"phong", {{"shininess", 0.5}}}}}}});
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path), path + ": materials[0].extras.phong.shininess: 0.5 is not in [1, 10000]");
+}
+
+TEST_F(GltfScene, ErrorNegativeAmbient) {
+    Gltf g = triangle_scene();
+    g.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    g.doc["materials"] = json::array({json{{"extras", {{"phong", {{"ambient", {0.1, -0.2, 0.3}}}}}}}});
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path),
+              path + ": materials[0].extras.phong.ambient: colour (0.1, -0.2, 0.3) must be finite and >= 0");
+}
+
+TEST_F(GltfScene, ErrorNodeCycle) {
+    Gltf g = triangle_scene();
+    g.doc["nodes"][1]["children"] = {0};
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path), path + ": nodes[0]: is reached twice in the hierarchy (cycle or shared child)");
+}
+
+TEST_F(GltfScene, ErrorNoMesh) {
+    Gltf g = triangle_scene();
+    g.doc["nodes"][0].erase("children");
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(error_of(path), path + ": scenes[0]: no node of the scene has a mesh");
+}
+
+}  // namespace
