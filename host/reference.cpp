@@ -245,6 +245,10 @@ bool rasterize_triangle(const glm::dvec2 s[3], int width, int height, const Frag
 }
 
 RefImage render_reference(const Scene& scene, Mode mode, int width, int height) {
+    return render_reference(scene, mode, width, height, QR_SUBPIXEL_BITS);
+}
+
+RefImage render_reference(const Scene& scene, Mode mode, int width, int height, int subpixel_bits) {
     const Mesh& mesh = scene.mesh;
     const int nodes = static_cast<int>(scene.nodes.size());
     auto valid = [&](int n) { return n >= 0 && n < nodes; };
@@ -291,8 +295,8 @@ RefImage render_reference(const Scene& scene, Mode mode, int width, int height) 
     // The coverage rule includes the snap of screen positions to the sub-pixel
     // grid (QR_SUBPIXEL_BITS, as D3D-class rasterizers specify), so a pixel
     // centre is inside a triangle for both renderers or for neither.
-    const double grid = std::ldexp(1.0, QR_SUBPIXEL_BITS);
-    auto snap = [grid](double v) { return std::round(v * grid) / grid; };
+    const double grid = std::ldexp(1.0, subpixel_bits);
+    auto snap = [grid, subpixel_bits](double v) { return subpixel_bits > 0 ? std::round(v * grid) / grid : v; };
     auto project = [&](const glm::dvec3& c) {
         const double w = -c.z;
         return glm::dvec2(snap(width / 2.0 + f * c.x / w), snap(height / 2.0 - f * c.y / w));

@@ -34,6 +34,10 @@ struct RefImage {
 // camera model, clipping, culling, fill rule and depth test). Throws
 // std::invalid_argument on a malformed scene or a non-positive size.
 RefImage render_reference(const Scene& scene, Mode mode, int width, int height);
+// The same with screen positions snapped to 2^-subpixel_bits pixel (the
+// default above uses the core's QR_SUBPIXEL_BITS); 0 keeps them exact, for
+// tests against analytic values.
+RefImage render_reference(const Scene& scene, Mode mode, int width, int height, int subpixel_bits);
 
 // round(clamp(c,0,1)*255) per channel (half away from zero), uncovered pixels
 // are the background (0,0,0). rgb gets width*height*3 bytes.

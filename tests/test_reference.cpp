@@ -342,7 +342,7 @@ TEST(Shading, AnalyticColourAtEveryPixelCentre) {
     };
     const double f = (H / 2.0) / std::tan(0.45);
     for (Mode mode : {Mode::diffuse, Mode::gouraud, Mode::phong}) {
-        const RefImage r = render_reference(s, mode, W, H);
+        const RefImage r = render_reference(s, mode, W, H, 0);  // exact positions: analytic values
         const bool spec = mode == Mode::gouraud;
         const glm::dvec3 c[3] = {phong(P[0], spec), phong(P[1], spec), phong(P[2], spec)};
         long covered = 0;

@@ -1,0 +1,78 @@
+// EK-LM3S6965 (QEMU lm3s6965evb): render the scene in phong mode at 128x64
+// into a GRAY4 framebuffer (16 grey levels), send it to the OSRAM OLED through
+// the SSD0323 driver over SSI0, report on UART0, then idle.
+#include "board.h"
+#include "lm3s6965.h"
+#include "pl022_transport.h"
+#include "profile.h"
+#include "qraster/display/ssd0323.h"
+#include "qraster/pipeline.h"
+#include "scene_data.h"
+#include "text.h"
+#include "uart.h"
+
+namespace {
+
+constexpr int kW = qr_scene::kWidth, kH = qr_scene::kHeight;
+static_assert(kW == qr::display::Ssd0323::kWidth && kH == qr::display::Ssd0323::kHeight, "render at the panel size");
+static_assert(sizeof(qr::pixel_t) == 1, "the OLED firmware renders GRAY4");
+
+// 64 KB of RAM: 8 KB colour + 16 KB depth + the vertex cache (direct-mapped,
+// fewer entries than vertices; the core gives identical output) + stack.
+constexpr uint16_t kCacheEntries = QR_OLED_CACHE_ENTRIES;
+qr::pixel_t g_color[kW * kH];
+qr::depth_t g_depth[kW * kH];
+qr::VertexCacheEntry g_cache[kCacheEntries];
+Pl022Transport g_ssi;
+
+// The crystal (8 MHz) instead of the internal oscillator, PLL bypassed: a
+// known clock for the UART and the SSI. (QEMU derives its clock from SYSDIV
+// alone, 12.5 MHz; nothing here depends on it.)
+void clock_init() {
+    using namespace lm3s;
+    reg(kRcc) = (reg(kRcc) & ~(kRccUseSysDiv | kRccMoscDis)) | kRccBypass;  // main oscillator on
+    for (volatile int i = 0; i < 20000; ++i) {                             // let it start (~ms)
+    }
+    reg(kRcc) = (reg(kRcc) & ~(kRccXtalMask | kRccOscSrcMask)) | kRccXtal8MHz;  // OSCSRC = main
+}
+
+}  // namespace
+
+extern "C" void qr_board_fault(void) { uart_puts("qraster-lm3s: fault\n"); }
+
+int main() {
+    clock_init();
+    uart_init();
+    qr_ticks_start();
+    const QrCalibration cal = qr_calibrate();
+
+    qr::SceneGraph graph;
+    qr::init_scene_graph(qr_scene::kScene, &graph);
+    graph.frame[qr_scene::kScene.mesh_frame].to_parent = qr_scene::kMeshPoses[0];
+    qr::Target target{kW, kH, g_color, g_depth};
+    qr::clear_target(target, qr::pixel_t{});
+    qr::Workspace work{g_cache, kCacheEntries};
+    qr::RenderStats stats{};
+    qr_profile_reset();
+    const uint32_t t0 = qr_ticks_now();
+    const bool drawn = qr::render(qr_scene::kScene, graph, qr::Shading::phong, target, work, &stats);
+    const uint32_t ticks = qr_ticks_since(t0);
+
+    Text t;
+    t << "qraster-lm3s: phong " << kW << "x" << kH << " rotate=" << qr_scene::kPoseNames[0]
+      << (drawn ? "" : " RENDER FAILED") << " instructions=" << qr_ticks_to_instructions(&cal, ticks)
+      << " (instructions/tick ";
+    t.milli(cal.milli_instructions_per_tick);
+    t << ") shaded=" << stats.shaded << " cache=" << kCacheEntries << "/" << qr_scene::kVertexCount << "\n";
+    uart_puts(t.c_str());
+
+    g_ssi.init();
+    qr::display::Ssd0323 panel(g_ssi);
+    const bool shown = panel.init() && panel.draw_gray4(g_color, kW, 0, 0, kW, kH);
+    t.clear();
+    t << "qraster-lm3s: stack_used=" << qr_stack_used() << "\n";
+    uart_puts(t.c_str());
+    // The test harness waits for this line before taking the screendump.
+    uart_puts(shown && drawn ? "qraster-lm3s: oled: frame sent\n" : "qraster-lm3s: oled: FAILED\n");
+    for (;;) __asm volatile("wfi");
+}

@@ -1,0 +1,121 @@
+// MPS2 AN385 under QEMU: render the scene in every mode and pose into a static
+// RGB565 framebuffer, write each frame to the host as <mode>_pose<k>.raw
+// (little-endian RGB565, as `qraster render --raw`) over semihosting, and a
+// line per frame with its instruction counts to report.txt and the console.
+// Exits with status 0 when every frame was rendered and written.
+#include "board.h"
+#include "profile.h"
+#include "qraster/pipeline.h"
+#include "scene_data.h"
+#include "semihost.h"
+#include "text.h"
+
+namespace {
+
+constexpr int kW = qr_scene::kWidth, kH = qr_scene::kHeight;
+static_assert(sizeof(qr::pixel_t) == 2, "the mps2 firmware writes RGB565 dumps");
+
+// Everything static: no heap. One cache entry per vertex, so each vertex is
+// transformed exactly once per frame.
+qr::pixel_t g_color[kW * kH];
+qr::depth_t g_depth[kW * kH];
+qr::VertexCacheEntry g_cache[qr_scene::kVertexCount];
+
+const char* const kModeNames[] = {"diffuse", "gouraud", "phong"};
+const qr::Shading kModes[] = {qr::Shading::diffuse, qr::Shading::gouraud, qr::Shading::phong};
+
+#ifdef QR_FIRMWARE_NOPROF
+constexpr const char* kProfile = "off";
+#else
+constexpr const char* kProfile = "on";
+#endif
+
+class Report {
+public:
+    Report() : handle_(semihost::open("report.txt", false)) {}
+    bool ok() const { return handle_ >= 0 && ok_; }
+    void line(Text& t) {
+        t << "\n";
+        semihost::write0(t.c_str());
+        ok_ = handle_ >= 0 && semihost::write(handle_, t.c_str(), t.size()) && ok_;
+        t.clear();
+    }
+    ~Report() {
+        if (handle_ >= 0) semihost::close(handle_);
+    }
+
+private:
+    int handle_;
+    bool ok_ = true;
+};
+
+bool write_dump(const char* name) {
+    const int h = semihost::open(name, true);
+    if (h < 0) return false;
+    // The framebuffer is little-endian RGB565 in memory already.
+    const bool ok = semihost::write(h, g_color, sizeof g_color);
+    return semihost::close(h) && ok;
+}
+
+}  // namespace
+
+extern "C" void qr_board_fault(void) {
+    semihost::write0("qraster-mps2: fault\n");
+    semihost::exit(3);
+}
+
+extern "C" void qr_board_exit(int status) { semihost::exit(status); }
+
+int main() {
+    qr_ticks_start();
+    const QrCalibration cal = qr_calibrate();
+    int failures = 0;
+    {
+        Report report;
+        Text t;
+        t << "qraster-mps2 cpu=" << QR_MCU_CPU_NAME << " size=" << kW << "x" << kH << " vertices=" << qr_scene::kVertexCount
+          << " triangles=" << qr_scene::kTriangleCount << " profile=" << kProfile;
+        report.line(t);
+        t << "calibration instructions=" << cal.instructions << " ticks=" << cal.ticks << " instructions_per_tick=";
+        t.milli(cal.milli_instructions_per_tick);
+        report.line(t);
+        for (int m = 0; m < 3; ++m)
+            for (int k = 0; k < qr_scene::kPoseCount; ++k) {
+                qr::SceneGraph graph;
+                qr::init_scene_graph(qr_scene::kScene, &graph);
+                graph.frame[qr_scene::kScene.mesh_frame].to_parent = qr_scene::kMeshPoses[k];
+                qr::Target target{kW, kH, g_color, g_depth};
+                qr::clear_target(target, qr::pixel_t{});
+                qr::Workspace work{g_cache, qr_scene::kVertexCount};
+                qr::RenderStats stats{};
+
+                qr_profile_reset();
+                const uint32_t t0 = qr_ticks_now();
+                const bool drawn = qr::render(qr_scene::kScene, graph, kModes[m], target, work, &stats);
+                const uint32_t ticks = qr_ticks_since(t0);
+
+                uint32_t covered = 0, vertices = 0;
+                for (int i = 0; i < kW * kH; ++i) covered += g_depth[i] != qr::kDepthMax;
+                for (uint32_t i = 0; i < qr_scene::kVertexCount; ++i) vertices += g_cache[i].valid;
+                Text name;
+                name << kModeNames[m] << "_pose" << k << ".raw";
+                const bool written = drawn && write_dump(name.c_str());
+                failures += !written;
+
+                const auto in = [&](uint32_t tk) { return qr_ticks_to_instructions(&cal, tk); };
+                t << "frame mode=" << kModeNames[m] << " pose=" << k << " rotate=" << qr_scene::kPoseNames[k]
+                  << " file=" << name.c_str() << (written ? "" : " FAILED") << " instructions=" << in(ticks)
+                  << " vertex=" << in(qr_profile.ticks[qr::kStageVertex]) << " setup=" << in(qr_profile.ticks[qr::kStageSetup])
+                  << " pixel=" << in(qr_profile.ticks[qr::kStagePixel]) << " other=" << in(qr_profile.ticks[qr::kStageFrame])
+                  << " ticks=" << ticks << " covered=" << covered << " shaded=" << stats.shaded
+                  << " fragments=" << stats.fragments << " triangles=" << stats.triangles
+                  << " rasterized=" << stats.rasterized << " culled=" << stats.culled << " clipped=" << stats.clipped
+                  << " vertices=" << vertices;
+                report.line(t);
+            }
+        t << "stack_used=" << qr_stack_used() << " failures=" << failures;
+        report.line(t);
+        failures += !report.ok();
+    }
+    return failures ? 1 : 0;
+}
