@@ -1,0 +1,323 @@
+// Numerical stability on hard cases (issue 3): each case states the output it
+// must produce and asserts it, against the double reference where one applies.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "convert.h"
+#include "metrics.h"
+#include "reference.h"
+#include "shaders_cpp/gouraud.h"
+#include "shaders_cpp/lighting.h"
+#include "simulate.h"
+#include "test_scenes.h"
+
+namespace {
+
+using namespace qr::host;
+
+
+qr::Vec3i unit(glm::dvec3 v) {
+    v = glm::normalize(v);
+    const double s = std::ldexp(1.0, qr::kUnitFrac);
+    return {int32_t(std::lround(v.x * s)), int32_t(std::lround(v.y * s)), int32_t(std::lround(v.z * s))};
+}
+
+// A material with every term distinguishable: ambient 0.1, diffuse 0.5, specular 0.4 (grey).
+std::unique_ptr<ConvertedScene> material_scene(double shininess, double lc = 1.0, double ka = 0.1, double kd = 0.5,
+                                               double ks = 0.4) {
+    Scene s = qr::test::plane_scene(64);
+    qr::test::add_triangle(s.mesh, {-10, -10, 0}, {10, -10, 0}, {0, 10, 0});
+    s.material = {glm::dvec3(1.0), glm::dvec3(1.0), glm::dvec3(1.0), ka, kd, ks, shininess};
+    s.light.color = glm::dvec3(lc);
+    return convert_scene(s);
+}
+
+ErrorStats against_reference(const Scene& s, Mode mode, int size, SimFrame* out = nullptr) {
+    auto c = convert_scene(s);
+    const qr::Shading sh = mode == Mode::diffuse ? qr::Shading::diffuse
+                           : mode == Mode::gouraud ? qr::Shading::gouraud : qr::Shading::phong;
+    SimFrame f = simulate(*c, sh, PixelFormat::rgb888, size, size);
+    const RefImage r = render_reference(s, mode, size, size);
+    std::vector<uint8_t> rgb;
+    to_rgb888(r, rgb);
+    if (out) *out = f;
+    return compare_images(size, size, f.rgb888, f.covered, rgb, r.covered);
+}
+
+void expect_targets(const Scene& s, const std::string& what, int max_coverage_diff = 8) {
+    for (Mode m : {Mode::diffuse, Mode::gouraud, Mode::phong}) {
+        const ErrorStats e = against_reference(s, m, 240);
+        SCOPED_TRACE(what + " " + mode_name(m) + ": " + format_stats(e));
+        EXPECT_GT(e.covered_both, 1000);
+        EXPECT_LE(e.max_abs, 1);
+        EXPECT_GE(e.psnr_db, m == Mode::phong ? 55.0 : 58.0);
+        EXPECT_LE(e.only_test + e.only_ref, max_coverage_diff);
+    }
+}
+
+// 1. Grazing light: N.L a few units either side of 0.
+TEST(HardCase, GrazingLightNeverNegativeAndNoHighlightFromBehind) {
+    auto c = material_scene(100);
+    const qr::FixedMaterial& m = c->fixed.material;
+    const qr::Vec3i n = unit({0, 0, 1});
+    const double s = std::ldexp(1.0, qr::kUnitFrac);
+    for (int units = -4; units <= 4; ++units) {
+        // L with a z component of `units` in the unit format (N.L = units).
+        const int32_t lz = units;
+        const int32_t lx = int32_t(std::lround(std::sqrt(s * s - double(lz) * lz)));
+        const qr::Vec3i l{lx, 0, lz};
+        // V exactly along reflect(-L, N): a light in front would put the peak here.
+        const qr::Vec3i v{-lx, 0, lz};
+        qr::qc16_t rgb[3];
+        qr::phong_light(m, n, l, v, true, rgb);
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_GE(rgb[k], m.ambient[k]) << units;
+            if (units <= 0) EXPECT_EQ(rgb[k], m.ambient[k]) << "light behind or in the plane: ambient only, " << units;
+            else EXPECT_LE(rgb[k], m.ambient[k] + m.diffuse[k] + m.specular[k]);
+        }
+    }
+}
+
+// 2. Peak highlight: R.V exactly 1 and just below.
+TEST(HardCase, PeakHighlightExactlyOneAndJustBelow) {
+    for (double sh : {100.0, 127.0, 255.0, 1000.0}) {
+        auto c = material_scene(sh);
+        const qr::FixedMaterial& m = c->fixed.material;
+        const qr::Vec3i z = unit({0, 0, 1});
+        qr::qc16_t rgb[3];
+        qr::phong_light(m, z, z, z, true, rgb);  // N = L = V: R.V = 1 exactly
+        for (int k = 0; k < 3; ++k) EXPECT_EQ(rgb[k], m.ambient[k] + m.diffuse[k] + m.specular[k]) << sh;
+        EXPECT_EQ(qr::colour_to_u8(rgb[0]), 255);
+        // Tilt V until R.V is just below 1 (a few units of the format): within half a level of x^s.
+        for (double a : {1e-4, 1e-3, 3e-3, 1e-2}) {
+            const glm::dvec3 vd(std::sin(a), 0, std::cos(a));
+            qr::phong_light(m, z, z, unit(vd), true, rgb);
+            const double expect = 0.1 + 0.5 + 0.4 * std::pow(std::cos(a), sh);
+            EXPECT_NEAR(rgb[0] / 65536.0 * 255, expect * 255, 0.5) << "s " << sh << " angle " << a;
+        }
+    }
+}
+
+// 3. Zero-length vectors.
+TEST(HardCase, LightExactlyAtAVertexGivesAmbientThere) {
+    Scene s = qr::test::plane_scene(128);
+    qr::test::add_triangle(s.mesh, {-40, -40, 0}, {40, -40, 0}, {0, 40, 0});
+    s.nodes[s.light.node].translation = {0, 40, 0};  // on the third vertex
+    auto c = convert_scene(s);
+    // Per vertex, L = 0 at that vertex: the defined output is the ambient term.
+    const qr::Uniforms u{{0, 40 << c->fixed.length_frac, 0}, {0, 0, 64 << c->fixed.length_frac}, &c->fixed.material};
+    const qr::VertexIn top{c->fixed.positions[2], c->fixed.normals[2]};
+    int32_t v[qr::kMaxVaryings];
+    qr::GouraudShader::vertex(u, top, v);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(v[k], c->fixed.material.ambient[k]);
+    // And the image matches the reference (same zero rule) everywhere.
+    for (Mode m : {Mode::diffuse, Mode::gouraud, Mode::phong}) {
+        const ErrorStats e = against_reference(s, m, 128);
+        EXPECT_LE(e.max_abs, 1) << mode_name(m) << " " << format_stats(e);
+    }
+}
+
+TEST(HardCase, CameraExactlyAtAVertex) {
+    // The eye on a vertex of the bunny: every triangle using that vertex has
+    // the eye in its plane, so it is seen edge-on and draws nothing (and its
+    // V = 0 there is never interpolated); the near plane clips what is close;
+    // the rest of the mesh renders as the reference does.
+    Scene s = load_gltf_scene(qr::test::default_scene_path());
+    const glm::dvec3 v = s.mesh.positions[s.mesh.indices[0]];
+    s.nodes[s.camera.node].translation = v + glm::dvec3(0, 0, 0);  // object frame = scene frame here
+    s.nodes[s.camera.node].rotation = glm::dquat(1, 0, 0, 0);
+    s.camera.znear = 0.05;
+    ASSERT_EQ(s.nodes[s.mesh_node].parent, s.nodes[s.camera.node].parent);
+    for (Mode m : {Mode::gouraud, Mode::phong}) {
+        SimFrame f;
+        const ErrorStats e = against_reference(s, m, 240, &f);
+        EXPECT_GT(e.covered_both, 500) << mode_name(m);
+        EXPECT_LE(e.max_abs, 1) << mode_name(m) << " " << format_stats(e);
+        EXPECT_LE(e.only_test + e.only_ref, 8) << format_stats(e);
+    }
+}
+
+TEST(HardCase, NormalInterpolatedThroughZero) {
+    // Normals +z, -z, +z: the interpolated N is (0, 0, 1 - 2 l1) and passes
+    // through zero on the line l1 = 1/2, where the seed's model jumps from lit
+    // (N = +z) to ambient only (N = -z faces away from the light). The stated
+    // output: within one level of the reference at every pixel centre farther
+    // than 1/16 pixel from that line; on the line, either side's value (never
+    // below ambient, never NaN or garbage); exactly on it N = 0: ambient only.
+    Scene s = qr::test::plane_scene(128);
+    Mesh& m = s.mesh;
+    qr::test::add_triangle(m, {-50, -40, 0}, {50, -40, 0}, {0, 50, 0});
+    m.normals[0] = {0, 0, 1};
+    m.normals[1] = {0, 0, -1};
+    m.normals[2] = {0, 0, 1};
+    s.material = {glm::dvec3(1.0), glm::dvec3(1.0), glm::dvec3(1.0), 0.2, 0.5, 0.3, 100};
+    SimFrame f;
+    against_reference(s, Mode::phong, 128, &f);
+    const RefImage r = render_reference(s, Mode::phong, 128, 128);
+    std::vector<uint8_t> rgb;
+    to_rgb888(r, rgb);
+    // Screen vertices (1 unit = 1 pixel, origin at the centre, y down).
+    const glm::dvec2 v0(64 - 50, 64 + 40), v1(64 + 50, 64 + 40), v2(64, 64 - 50);
+    const double area = (v1.x - v0.x) * (v2.y - v0.y) - (v2.x - v0.x) * (v1.y - v0.y);
+    const double grad = std::hypot(v2.y - v0.y, v2.x - v0.x) / std::fabs(area);  // |d l1 / d pixel|
+    const int ambient = int(std::lround(0.2 * 255));
+    long far_pixels = 0;
+    for (int y = 0; y < 128; ++y)
+        for (int x = 0; x < 128; ++x) {
+            const int i = y * 128 + x;
+            if (!f.covered[i] || !r.covered[i]) continue;
+            const glm::dvec2 c(x + 0.5, y + 0.5);
+            const double l1 = ((c.x - v0.x) * (v2.y - v0.y) - (v2.x - v0.x) * (c.y - v0.y)) / area;
+            const double dist = std::fabs(l1 - 0.5) / grad;
+            ASSERT_GE(f.rgb888[3 * i], ambient - 1) << x << "," << y;
+            if (dist < 1.0 / 16) continue;
+            ++far_pixels;
+            for (int k = 0; k < 3; ++k) ASSERT_LE(std::abs(f.rgb888[3 * i + k] - rgb[3 * i + k]), 1) << x << "," << y;
+        }
+    EXPECT_GT(far_pixels, 4000);
+    // Exactly zero: ambient only.
+    qr::qc16_t out[3];
+    const qr::Vec3i z = unit({0, 0, 1});
+    qr::phong_light(convert_scene(s)->fixed.material, {0, 0, 0}, z, z, true, out);
+    EXPECT_EQ(qr::colour_to_u8(out[0]), ambient);
+}
+
+// 4. Light inside the bunny, very far and very near.
+TEST(HardCase, LightInsideFarAndNear) {
+    const Scene base = load_gltf_scene(qr::test::default_scene_path());
+    struct L {
+        const char* name;
+        glm::dvec3 p;
+    };
+    // The bunny's top is near y = 9.65 (object = scene frame here); 1e-2 above a surface point.
+    const glm::dvec3 top = base.mesh.positions[0];
+    for (const L& l : {L{"inside", {0, 4, 0}}, L{"far 1e4", {0, 1e4, 0}}, L{"far 1e4 side", {7e3, 7e3, 0}},
+                       L{"near 1e-2", top + glm::dvec3(0, 0, 1e-2)}}) {
+        Scene s = base;
+        Pose p;
+        p.set_light = true;
+        p.light = l.p;
+        apply_pose(s, p);
+        expect_targets(s, l.name);
+    }
+}
+
+// 5. Scale: the same scene scaled by 1e-3 and 1e3 (light and camera alike).
+Scene scaled(Scene s, double k) {
+    for (auto& p : s.mesh.positions) p *= k;
+    for (auto& n : s.nodes) n.translation *= k;
+    s.camera.znear *= k;
+    return s;
+}
+
+TEST(HardCase, ScaleInvariance) {
+    const Scene base = load_gltf_scene(qr::test::default_scene_path());
+    auto c1 = convert_scene(base);
+    const SimFrame ref_frame = simulate(*c1, qr::Shading::phong, PixelFormat::rgb888, 240, 240);
+    for (double k : {1e-3, 1e3}) {
+        const Scene s = scaled(base, k);
+        expect_targets(s, "scale " + std::to_string(k));
+        auto c = convert_scene(s);
+        const SimFrame f = simulate(*c, qr::Shading::phong, PixelFormat::rgb888, 240, 240);
+        const ErrorStats e = compare_images(240, 240, f.rgb888, f.covered, ref_frame.rgb888, ref_frame.covered);
+        EXPECT_LE(e.max_abs, 1) << "against scale 1: " << format_stats(e);
+        EXPECT_LE(e.only_test + e.only_ref, 8);
+        // The host picked another length scale: about log2(k) apart.
+        EXPECT_NEAR(c1->fixed.length_frac - c->fixed.length_frac, std::log2(k), 1.0);
+    }
+}
+
+TEST(HardCase, RangeNoFormatCanHoldIsRefused) {
+    Scene s = load_gltf_scene(qr::test::default_scene_path());
+    Pose p;
+    p.set_light = true;
+    p.light = {0, 1e12, 0};
+    apply_pose(s, p);
+    try {
+        convert_scene(s);
+        FAIL() << "a light 1e12 away from a 10-unit mesh was accepted";
+    } catch (const ConvertError& e) {
+        EXPECT_NE(std::string(e.what()).find("does not fit"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("light"), std::string::npos) << e.what();
+    }
+}
+
+// 6. Near plane, vertices behind the camera, large w ratio.
+TEST(HardCase, LargeWRatioIsPerspectiveCorrect) {
+    // A floor from 0.5 to 200 units in front of the camera (w ratio 400), lit per fragment.
+    Scene s = qr::test::plane_scene(128);
+    s.camera.znear = 0.25;
+    qr::test::add_triangle(s.mesh, {-100, -8, 63.5}, {100, -8, 63.5}, {0, -8, -136}, {0, 1, 0});
+    s.nodes[s.light.node].translation = {5, 10, 30};
+    for (Mode m : {Mode::diffuse, Mode::gouraud, Mode::phong}) {
+        SimFrame f;
+        const ErrorStats e = against_reference(s, m, 128, &f);
+        EXPECT_GT(e.covered_both, 3000) << mode_name(m);
+        EXPECT_LE(e.max_abs, 1) << mode_name(m) << " " << format_stats(e);
+        EXPECT_GE(f.stats.newton_steps[3], 1u) << "expected a triangle needing >= 3 Newton steps";
+    }
+}
+
+TEST(HardCase, VerticesBehindTheCamera) {
+    Scene s = qr::test::plane_scene(128);
+    qr::test::add_triangle(s.mesh, {-60, -10, 200}, {60, -10, 200}, {0, -10, -100}, {0, 1, 0});
+    for (Mode m : {Mode::diffuse, Mode::phong}) {
+        SimFrame f;
+        const ErrorStats e = against_reference(s, m, 128, &f);
+        EXPECT_GE(f.stats.clipped, 1u);
+        EXPECT_LE(e.max_abs, 1) << format_stats(e);
+        EXPECT_LE(e.only_test + e.only_ref, 4) << format_stats(e);
+    }
+}
+
+// 7. Guard band and huge triangles: no overflow, no crack, no double hit.
+TEST(HardCase, TrianglesManyTimesTheScreenTileItOnce) {
+    const int size = 128;
+    for (double half : {1100.0, 5000.0, 60000.0}) {  // just beyond the guard band, and far beyond
+        Scene s = qr::test::plane_scene(size);
+        s.mesh = qr::test::jittered_grid(5, 5, half, 0.2, 3);
+        auto c = convert_scene(s);
+        const SimFrame f = simulate(*c, qr::Shading::phong, PixelFormat::rgb888, size, size);
+        long covered = 0;
+        for (uint8_t b : f.covered) covered += b;
+        EXPECT_EQ(covered, size * size) << half;
+        EXPECT_EQ(f.stats.fragments, uint32_t(size * size)) << half;
+    }
+}
+
+TEST(HardCase, DegenerateTrianglesDrawNothing) {
+    Scene s = qr::test::plane_scene(64);
+    Mesh& m = s.mesh;
+    qr::test::add_triangle(m, {-10, -10, 0}, {10, 10, 0}, {0, 0, 0});  // collinear
+    qr::test::add_triangle(m, {5, 5, 0}, {5, 5, 0}, {20, 5, 0});       // repeated vertex
+    qr::test::add_triangle(m, {-20, 0, 0}, {20, 0.001, 0}, {-20, 0.002, 0});  // sub-pixel sliver
+    m.positions.push_back({0, 0, 0});  // keep the mesh non-empty in extent
+    m.normals.push_back({0, 0, 1});
+    auto c = convert_scene(s);
+    const SimFrame f = simulate(*c, qr::Shading::phong, PixelFormat::rgb888, 64, 64);
+    EXPECT_LE(f.stats.fragments, 1u);
+    EXPECT_EQ(f.stats.rasterized + f.stats.culled, f.stats.triangles);
+}
+
+// 8. Colour saturation clamps, never wraps.
+TEST(HardCase, SaturationClampsNeverWraps) {
+    Scene s = load_gltf_scene(qr::test::default_scene_path());
+    s.material.ka = 0.6, s.material.kd = 0.9, s.material.ks = 0.8;  // sum 2.3
+    s.light.color = {3.0, 2.5, 4.0};                                // brighter than white
+    expect_targets(s, "saturated");
+    auto c = convert_scene(s);
+    const SimFrame f = simulate(*c, qr::Shading::phong, PixelFormat::rgb888, 240, 240);
+    long saturated = 0;
+    for (size_t i = 0; i < f.covered.size(); ++i)
+        if (f.covered[i]) {
+            // Ambient alone is 0.6 * Ca * LC > 1 in every channel: every covered pixel is 255.
+            ASSERT_EQ(f.rgb888[3 * i + 2], 255) << i;
+            ++saturated;
+        }
+    EXPECT_GT(saturated, 10000);
+    s.light.color = {40, 40, 40};
+    EXPECT_THROW(convert_scene(s), ConvertError);
+}
+
+}  // namespace
