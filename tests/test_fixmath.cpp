@@ -69,6 +69,23 @@ TEST(Normalize, RandomVectorsOfEveryMagnitude) {
     EXPECT_LT(worst, 4.0 / std::ldexp(1.0, std::min(qr::kUnitFrac, 26)));
 }
 
+TEST(Recip, QuotientsOverEveryMagnitude) {
+    std::mt19937_64 rng(11);
+    for (int bits = 0; bits < 62; ++bits)
+        for (int i = 0; i < 2000; ++i) {
+            const uint64_t d = (1ull << bits) | (rng() & ((1ull << bits) - 1));
+            const qr::Recip r = qr::recip(d);
+            const double rel = std::fabs(std::ldexp(double(r.m), -r.shift) * double(d) - 1.0);
+            ASSERT_LT(rel, std::ldexp(1.0, -29)) << d;
+            const int64_t v = static_cast<int64_t>(rng() >> 3) - (int64_t{1} << 60);
+            for (int extra : {0, 8}) {
+                const long double exact = (long double)v / ((long double)d * std::ldexp(1.0L, extra));
+                const long double got = (long double)qr::mul_recip(v, r, extra);
+                ASSERT_LE(std::fabs(got - exact), 1.0L + std::fabs(exact) * std::ldexp(1.0L, -28)) << v << " / " << d;
+            }
+        }
+}
+
 TEST(Normalize, ZeroVectorGivesZero) {
     const qr::Vec3i u = qr::normalize_unit({0, 0, 0});
     EXPECT_EQ(u.x, 0);

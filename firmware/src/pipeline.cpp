@@ -98,13 +98,14 @@ uint32_t vertex_outcode(const View& view, const ClipVertex& v) {
 }
 
 ScreenVertex project(const View& view, int32_t x, int32_t y, int32_t w) {
-    const int64_t den = static_cast<int64_t>(w) << (16 - kSubpixelBits);
     ScreenVertex s{};
-    s.x = static_cast<int32_t>(raster::div_round(view.cx_q16 * w + view.f_q16 * x, den));
-    s.y = static_cast<int32_t>(raster::div_round(view.cy_q16 * w - view.f_q16 * y, den));
+    s.rw = recip(static_cast<uint64_t>(w));
+    // x_s = W/2 + f x / w, y_s = H/2 - f y / w, from Q16 pixels to sub-pixels.
+    s.x = static_cast<int32_t>(mul_recip(view.cx_q16 * w + view.f_q16 * x, s.rw, 16 - kSubpixelBits));
+    s.y = static_cast<int32_t>(mul_recip(view.cy_q16 * w - view.f_q16 * y, s.rw, 16 - kSubpixelBits));
     s.w = w;
     // Depth is affine in 1/w: kDepthMax * far (w - near) / (w (far - near)), clamped.
-    const int64_t a_q30 = ((static_cast<int64_t>(w) - view.depth_near) * (int64_t{1} << 30)) / w;
+    const int64_t a_q30 = mul_recip((static_cast<int64_t>(w) - view.depth_near) * (int64_t{1} << 30), s.rw);
     int64_t z = ((a_q30 >> 6) * view.depth_k) >> 24;
     z = clamp_i64(z, 0, kDepthMax - 1);  // kDepthMax is the cleared value
     s.depth = static_cast<uint32_t>(z) << raster::kDepthShift;
@@ -139,6 +140,7 @@ struct Frame3 {
             e.x = s.x;
             e.y = s.y;
             e.depth = s.depth;
+            e.rw = s.rw;
         }
         return e;
     }
@@ -151,7 +153,7 @@ struct Frame3 {
         if (v[0].outcode & v[1].outcode & v[2].outcode) return;  // all outside one plane
         if ((v[0].outcode | v[1].outcode | v[2].outcode) == 0) {
             ScreenVertex s[3];
-            for (int k = 0; k < 3; ++k) s[k] = {v[k].x, v[k].y, v[k].w, v[k].depth, v[k].varying};
+            for (int k = 0; k < 3; ++k) s[k] = {v[k].x, v[k].y, v[k].w, v[k].rw, v[k].depth, v[k].varying};
             setup(s);
             return;
         }
@@ -259,6 +261,7 @@ struct Frame3 {
         // Barycentric numerators of v1 (edge 2->0) and v2 (edge 0->1), their per-pixel steps.
         raster::PlaneSetup ps;
         ps.area2 = area2;
+        ps.inv_area2 = recip(static_cast<uint64_t>(area2));
         ps.a20 = -static_cast<int64_t>(s[0].y - s[2].y) * raster::kOne;
         ps.b20 = static_cast<int64_t>(s[0].x - s[2].x) * raster::kOne;
         ps.a01 = -static_cast<int64_t>(s[1].y - s[0].y) * raster::kOne;
@@ -321,12 +324,12 @@ struct Frame3 {
             return;
         }
         // q'_i = 2 w_min w_max / ((w_min + w_max) w_i), Q28.
-        const int64_t h = (wmin * (int64_t{1} << 29)) / (wmin + wmax);
+        const int64_t h = mul_recip(wmin * (int64_t{1} << 29), recip(static_cast<uint64_t>(wmin + wmax)));
         int64_t d[3];
-        for (int k = 0; k < 3; ++k) d[k] = (h * wmax) / s[k].w;
+        for (int k = 0; k < 3; ++k) d[k] = mul_recip(h * wmax, s[k].rw);
         r.dplane = raster::make_plane(ps, d[0], d[1], d[2]);
         // r = 1/D <= (1 + rho) / 2 with rho = w_max / w_min; keep r below 2^31.
-        const int64_t rmax = (wmax + wmin) / (2 * wmin) + 1;
+        const int64_t rmax = mul_recip(wmax + wmin, recip(static_cast<uint64_t>(2 * wmin))) + 1;
         int rf = 28;
         while (rf > 8 && (rmax << rf) >= (int64_t{1} << 30)) --rf;
         r.r_frac = rf;

@@ -35,6 +35,27 @@ uint32_t rsqrt_q30(uint32_t x_q32);
 // a light or eye exactly at a vertex, or a normal interpolated through zero).
 Vec3i normalize_unit(Vec3i v);
 
+// The reciprocal of a positive integer as a 32-bit mantissa and a shift:
+// 1/d = m * 2^-shift with m in [2^31, 2^32), relative error below 2^-29.
+// One 32/16-bit division (a single UDIV on ARMv7-M) and one Newton step, so
+// the setup code divides by w and by a triangle's area without 64-bit division.
+struct Recip {
+    uint32_t m;
+    int32_t shift;  // >= 32
+};
+Recip recip(uint64_t d);  // d > 0
+
+// round(v / (d * 2^extra)) for the Recip of d, |v| < 2^62, extra >= 0.
+inline int64_t mul_recip(int64_t v, Recip r, int extra = 0) {
+    // v * m needs 96 bits: split v into a signed high and an unsigned low word.
+    const int64_t hi = v >> 32;
+    const uint64_t lo = static_cast<uint32_t>(v);
+    const int64_t t = hi * static_cast<int64_t>(r.m) + static_cast<int64_t>((lo * r.m) >> 32);  // v*m / 2^32
+    const int s = r.shift - 32 + extra;
+    if (s > 62) return 0;  // |v / d| < 1/2
+    return s == 0 ? t : (t + (int64_t{1} << (s - 1))) >> s;
+}
+
 // Dot product of two unit vectors, result in the unit format.
 inline int32_t dot_unit(Vec3i a, Vec3i b) {
     const unit_wide_t s = static_cast<unit_wide_t>(a.x) * b.x + static_cast<unit_wide_t>(a.y) * b.y +

@@ -6,6 +6,7 @@
 #pragma once
 #include <stdint.h>
 
+#include "qraster/fixmath.h"
 #include "qraster/framebuffer.h"
 #include "qraster/scene.h"
 
@@ -41,7 +42,8 @@ struct VertexCacheEntry {
     uint8_t outcode;    // clip planes the vertex is outside of
     int32_t x, y;       // screen, Q.kSubpixelBits (when outcode == 0)
     uint32_t depth;     // depth << (32 - QR_DEPTH_BITS) (when outcode == 0)
-    int32_t cx, cy, w;  // camera space, LU
+    int32_t cx, cy, w;  // camera space, CU
+    Recip rw;           // 1 / w (when outcode == 0)
     int32_t varying[9];
 };
 struct Workspace {

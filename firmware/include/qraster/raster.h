@@ -36,7 +36,8 @@ constexpr int kDFrac = 28;                    // D = q' as Q28 (q' < 2)
 
 struct ScreenVertex {
     int32_t x, y;       // Q.kSubpixelBits
-    int32_t w;          // LU, > 0
+    int32_t w;          // CU, > 0
+    Recip rw;           // 1 / w
     uint32_t depth;     // depth << kDepthShift
     const int32_t* varying;
 };
@@ -49,18 +50,15 @@ struct Plane {  // value(px, py) = start + gx * (px - px0) + gy * (py - py0), mo
 // edge steps; values and differences up to 2^32, steps up to 2^28.
 struct PlaneSetup {
     int64_t area2;
+    Recip inv_area2;
     int64_t a20, a01, b20, b01;  // per-pixel x and y steps of the barycentric numerators of v1, v2
     int64_t dx0, dy0;            // first pixel centre minus vertex 0, subpixels
 };
 
-inline int64_t div_round(int64_t n, int64_t d) {  // d > 0
-    return n >= 0 ? (n + d / 2) / d : -((-n + d / 2) / d);
-}
-
 inline Plane make_plane(const PlaneSetup& s, int64_t f0, int64_t f1, int64_t f2) {
     const int64_t d1 = f1 - f0, d2 = f2 - f0;
-    const int64_t gx = div_round(d1 * s.a20 + d2 * s.a01, s.area2);
-    const int64_t gy = div_round(d1 * s.b20 + d2 * s.b01, s.area2);
+    const int64_t gx = mul_recip(d1 * s.a20 + d2 * s.a01, s.inv_area2);
+    const int64_t gy = mul_recip(d1 * s.b20 + d2 * s.b01, s.inv_area2);
     // Start at the first pixel centre; products wrap modulo 2^64, which keeps
     // the low 32 bits exact (see the header comment).
     const uint64_t off = static_cast<uint64_t>(gx) * static_cast<uint64_t>(s.dx0) +
@@ -77,7 +75,7 @@ inline int newton_steps(int64_t w_min, int64_t w_max, int64_t max_delta, int64_t
     const int64_t dw = w_max - w_min, sw = w_max + w_min;
     if (max_delta * dw <= tol * sw) return 0;
     // e in Q30; square it until the bound holds.
-    uint64_t e = static_cast<uint64_t>((dw * (int64_t{1} << 30)) / sw);
+    uint64_t e = static_cast<uint64_t>(mul_recip(dw * (int64_t{1} << 30), recip(static_cast<uint64_t>(sw))));
     for (int n = 1; n <= 30; ++n) {
         e = (e * e) >> 30;
         if (static_cast<uint64_t>(max_delta) * e <= static_cast<uint64_t>(tol) << 30) return n;
