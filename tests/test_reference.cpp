@@ -252,8 +252,10 @@ void expect_same_render(const std::vector<glm::dvec3>& big, const std::vector<ui
         s->nodes[2].translation = {0.5, 2.0, 1.0};
         s->material.shininess = 5.0;
     }
-    const RefImage ra = render_reference(a, Mode::phong, W, H);
-    const RefImage rb = render_reference(b, Mode::phong, W, H);
+    // Exact positions: with the sub-pixel snap the two triangulations of the
+    // snapped quad interpolate slightly differently (by ~1e-4, not 1e-9).
+    const RefImage ra = render_reference(a, Mode::phong, W, H, 0);
+    const RefImage rb = render_reference(b, Mode::phong, W, H, 0);
     long covered = 0;
     for (size_t px = 0; px < ra.covered.size(); ++px) {
         ASSERT_EQ(ra.covered[px], rb.covered[px]) << "pixel " << px % W << "," << px / W;
