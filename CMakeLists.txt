@@ -36,6 +36,13 @@ endif()
 
 if(NOT QR_BARE_METAL)
   enable_testing()
+  # The fuzz preset (clang, libFuzzer, ASan + UBSan; tools/fuzz.sh): only the
+  # host library and the fuzz targets of tests/fuzz, nothing after this.
+  if(QR_FUZZ)
+    add_subdirectory(host)
+    add_subdirectory(tests/fuzz)
+    return()
+  endif()
   # QR_PANEL_ONLY (linux-armhf/linux-arm64 presets): cross builds of
   # qraster-panel and its tests only, without the host's glTF/PNG libraries.
   if(NOT QR_PANEL_ONLY)

@@ -22,8 +22,9 @@ set(_qr_common "${_qr_arch} -ffunction-sections -fdata-sections -fno-unwind-tabl
 set(CMAKE_C_FLAGS_INIT "${_qr_common}")
 set(CMAKE_CXX_FLAGS_INIT "${_qr_common} -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit")
 set(CMAKE_ASM_FLAGS_INIT "${_qr_arch}")
+# The compile flags (with --specs=nano.specs) reach the link line too.
 # -nostartfiles: the boards bring their own vector table and reset handler.
-set(CMAKE_EXE_LINKER_FLAGS_INIT "${_qr_arch} --specs=nano.specs -nostartfiles -Wl,--gc-sections")
+set(CMAKE_EXE_LINKER_FLAGS_INIT "-nostartfiles -Wl,--gc-sections")
 
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)

@@ -17,6 +17,25 @@ std::string num(double v) {
     return b;
 }
 
+// A node as messages name it: by its name from the file, control characters
+// escaped so the message stays one line. (Scene node indices are not the
+// file's node indices, so they are not shown.)
+std::string node_name(const Scene& s, int node) {
+    const std::string& name = s.nodes[static_cast<size_t>(node)].name;
+    if (name.empty()) return "unnamed node";
+    std::string out = "node \"";
+    for (unsigned char c : name) {
+        if (c < 0x20 || c == 0x7F) {
+            char b[8];
+            std::snprintf(b, sizeof b, "\\x%02x", c);
+            out += b;
+        } else {
+            out += static_cast<char>(c);
+        }
+    }
+    return out + "\"";
+}
+
 int64_t to_mu64(double v, int mfrac, const std::string& element) {
     const double q = std::ldexp(v, mfrac);
     if (!std::isfinite(q) || std::fabs(q) >= std::ldexp(1.0, 45))
@@ -81,7 +100,11 @@ std::unique_ptr<ConvertedScene> convert_scene(const Scene& s) {
 
     // Length scale: the largest power of two that keeps every mesh coordinate in int16.
     double extent = 0;
-    for (const auto& p : mesh.positions) extent = std::max({extent, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+        const glm::dvec3 p = mesh.positions[i];
+        if (!std::isfinite(p.x + p.y + p.z)) fail("mesh.positions[" + std::to_string(i) + "]", "is not finite");
+        extent = std::max({extent, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+    }
     if (!(extent > 0) || !std::isfinite(extent)) fail("mesh", "positions are all zero or not finite");
     const int frac = static_cast<int>(std::floor(std::log2(32766.0 / extent)));
     if (frac > 60 || frac < -60) fail("mesh", "extent " + num(extent) + " outside what any fixed-point scale can hold");
@@ -94,8 +117,13 @@ std::unique_ptr<ConvertedScene> convert_scene(const Scene& s) {
         out->positions.push_back({static_cast<int32_t>(std::lround(std::ldexp(p.x, mfrac))),
                                   static_cast<int32_t>(std::lround(std::ldexp(p.y, mfrac))),
                                   static_cast<int32_t>(std::lround(std::ldexp(p.z, mfrac)))});
-    for (const auto& n : mesh.normals) {
-        const glm::dvec3 u = glm::normalize(n);
+    for (size_t i = 0; i < mesh.normals.size(); ++i) {
+        const glm::dvec3 n = mesh.normals[i];
+        const double len = glm::length(n);
+        if (!(len > 0) || !std::isfinite(len))
+            fail("mesh.normals[" + std::to_string(i) + "]", "(" + num(n.x) + ", " + num(n.y) + ", " + num(n.z) +
+                                                             ") is not a direction (zero length or not finite)");
+        const glm::dvec3 u = n / len;
         out->normals.push_back({static_cast<int16_t>(std::lround(u.x * 16384.0)), static_cast<int16_t>(std::lround(u.y * 16384.0)),
                                 static_cast<int16_t>(std::lround(u.z * 16384.0))});
     }
@@ -153,7 +181,7 @@ std::unique_ptr<ConvertedScene> convert_scene(const Scene& s) {
         try {
             f.frames[k].to_parent = to_fixed_transform(n.rotation, n.translation, frac);
         } catch (const ConvertError& e) {
-            fail("nodes[" + std::to_string(order[k]) + "] (" + n.name + ")", e.what());
+            fail(node_name(s, order[k]), e.what());
         }
     }
     f.mesh_frame = static_cast<int8_t>(out->frame_of_node[s.mesh_node]);
@@ -165,10 +193,15 @@ std::unique_ptr<ConvertedScene> convert_scene(const Scene& s) {
     const glm::dmat4 to_obj = glm::inverse(node_to_scene(s, s.mesh_node));
     const glm::dvec3 light = glm::dvec3(to_obj * node_to_scene(s, s.light.node) * glm::dvec4(0, 0, 0, 1));
     const glm::dvec3 eye = glm::dvec3(to_obj * node_to_scene(s, s.camera.node) * glm::dvec4(0, 0, 0, 1));
-    for (int c = 0; c < 3; ++c) to_lu(light[c] * 2.0, frac, "light position in the object frame");
+    // The shaders form L = light - P in LU: |light| < 2^29 LU leaves room for P.
+    const double light_limit = std::ldexp(1.0, 29 - frac);
+    for (int c = 0; c < 3; ++c)
+        if (!(std::fabs(light[c]) < light_limit))
+            fail("light (" + node_name(s, s.light.node) + ")", "position " + num(light[c]) +
+                     " in the object frame exceeds the shaders' range (|x| < " + num(light_limit) + " at this scale)");
     // Camera space is in MU: the camera must stay within 2^22 LU of the mesh.
     if (std::ldexp(glm::length(eye - centre) + radius, frac) >= std::ldexp(1.0, 22))
-        fail("camera", "distance " + num(glm::length(eye - centre)) + " from the mesh exceeds the camera-space range (" +
+        fail("camera (" + node_name(s, s.camera.node) + ")", "distance " + num(glm::length(eye - centre)) + " from the mesh exceeds the camera-space range (" +
                            num(std::ldexp(1.0, 22 - frac) - radius) + " at this scale)");
 
     f.vertex_count = static_cast<uint16_t>(out->positions.size());

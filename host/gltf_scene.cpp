@@ -246,8 +246,9 @@ bool inside(const fs::path& p, const fs::path& root) {
     return r == root.end() && q != p.end();
 }
 
-void check_uri(const std::string& uri, const std::string& element, const std::string& dir, Allowed& allowed) {
-    if (uri.rfind("data:", 0) == 0) return;
+// Returns the checked file's canonical path ("" for a data: URI).
+std::string check_uri(const std::string& uri, const std::string& element, const std::string& dir, Allowed& allowed) {
+    if (uri.rfind("data:", 0) == 0) return "";
     const std::string name = url_decode(uri);
     if (name.empty()) fail(element, "empty uri");
     if (name[0] == '/' || name[0] == '\\' || name.find(':') != std::string::npos)
@@ -262,6 +263,22 @@ void check_uri(const std::string& uri, const std::string& element, const std::st
     if (ec || !inside(full, root))
         fail(element, quoted(uri) + " resolves outside the scene file's folder (symbolic link?)");
     allowed.insert(full.string());
+    return full.string();
+}
+
+// The external file itself, so a missing, short or unreadable one is named
+// by its buffer (tinygltf would report it without the element). tinygltf
+// needs the file's size to equal byteLength.
+void check_file(const std::string& full, const std::string& uri, const nlohmann::json& b, const std::string& element) {
+    std::error_code ec;
+    if (!fs::exists(full, ec)) fail(element, quoted(uri) + ": no such file");
+    if (!fs::is_regular_file(full, ec)) fail(element, quoted(uri) + ": not a regular file");
+    const std::uintmax_t size = fs::file_size(full, ec);
+    if (ec) fail(element, quoted(uri) + ": " + ec.message());
+    const auto len = b.find("byteLength");
+    if (len != b.end() && len->is_number_unsigned() && len->get<std::uint64_t>() != size)
+        fail(element, quoted(uri) + " has " + plural(size, "byte") + ", byteLength says " + len->dump());
+    if (!std::ifstream(full, std::ios::binary)) fail(element, quoted(uri) + ": cannot be opened for reading");
 }
 
 void check_buffer(const nlohmann::json& b, const std::string& element, const std::string& dir, Allowed& allowed) {
@@ -270,7 +287,9 @@ void check_buffer(const nlohmann::json& b, const std::string& element, const std
     if (len != b.end() && len->is_number() && !(len->get<double>() <= static_cast<double>(kMaxBufferBytes)))
         fail(element + ".byteLength", len->dump() + " bytes exceeds the limit of 256 MiB");
     const auto uri = b.find("uri");
-    if (uri != b.end() && uri->is_string()) check_uri(uri->get<std::string>(), element + ".uri", dir, allowed);
+    if (uri == b.end() || !uri->is_string()) return;
+    const std::string full = check_uri(uri->get<std::string>(), element + ".uri", dir, allowed);
+    if (!full.empty()) check_file(full, uri->get<std::string>(), b, element + ".uri");
 }
 
 Allowed check_buffers(const std::string& json_text, const std::string& dir) {

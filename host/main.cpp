@@ -126,28 +126,37 @@ qr::Shading shading_of(Mode m) {
     return qr::Shading::phong;
 }
 
-// Refuse before rendering, so a bad path leaves nothing behind.
+// Refuse before rendering, so a bad path leaves nothing behind: create the
+// "<path>.tmp" the atomic writers will use (access() would pass for root
+// where nothing can be created, e.g. /proc) and remove it again.
 void check_writable(const std::string& path) {
     if (path.empty()) return;
-    const size_t slash = path.find_last_of('/');
-    const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-    if (access(dir.c_str(), W_OK) != 0)
-        throw std::runtime_error(path + ": cannot write there (" + std::strerror(errno) + ")");
+    struct stat st;
+    if (stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+        throw std::runtime_error(path + ": cannot write there (it is a folder)");
+    const std::string tmp = path + ".tmp";
+    FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f) throw std::runtime_error(path + ": cannot write there (" + std::strerror(errno) + ")");
+    std::fclose(f);
+    std::remove(tmp.c_str());
 }
 
 Scene load(const Options& o) {
     Scene s = load_gltf_scene(o.scene);
-    for (const auto& n : s.notices) std::fprintf(stderr, "qraster: %s: notice: %s\n", o.scene.c_str(), n.c_str());
     apply_pose(s, o.pose);
     return s;
 }
 
 std::unique_ptr<ConvertedScene> convert(const Options& o, const Scene& s) {
+    std::unique_ptr<ConvertedScene> c;
     try {
-        return convert_scene(s);
+        c = convert_scene(s);
     } catch (const ConvertError& e) {
         throw std::runtime_error(o.scene + ": " + e.what());
     }
+    // The loader's notices once the scene converts: a failing run prints one line.
+    for (const auto& n : s.notices) std::fprintf(stderr, "qraster: %s: notice: %s\n", o.scene.c_str(), n.c_str());
+    return c;
 }
 
 // Median host time per frame over enough frames for a stable figure.

@@ -8,12 +8,19 @@ namespace qr::host {
 namespace {
 
 constexpr double kOne = static_cast<double>(kPowOne);
+static_assert(QR_POW_TABLE_ERROR_MILLI > 0, "QR_POW_TABLE_ERROR_MILLI must be positive (config.h)");
 
 PowTableData build(double s, int step_shift) {
     PowTableData t;
     t.step_shift = static_cast<uint8_t>(step_shift);
     t.exponent = static_cast<uint16_t>(std::lround(s));
-    const double step = std::ldexp(1.0, step_shift) / kOne;  // in u = 1 - x
+    const double step = std::ldexp(1.0, step_shift) / kOne;  // in u = 1 - x (method 3: in x)
+#if QR_POW_METHOD == 3
+    // Indexed by x, uniform over [0, 1]: entry i is x^s at x = i * step, the last at x = 1.
+    const int count = (1 << (kPowInputFrac - step_shift)) + 1;
+    if (count > 65535) throw std::runtime_error("pow table: too many entries for the error bound");
+    for (int i = 0; i < count; ++i) t.values.push_back(static_cast<uint32_t>(std::lround(std::pow(i * step, s) * 65536.0)));
+#else
     // Entries until x^s is below a quarter level, plus one zero-ish end point.
     for (int i = 0;; ++i) {
         const double u = i * step;
@@ -23,6 +30,7 @@ PowTableData build(double s, int step_shift) {
         if (t.values.size() > 65535) throw std::runtime_error("pow table: exponent too large");
     }
     t.values.push_back(0);  // the last interval interpolates towards 0
+#endif
     return t;
 }
 

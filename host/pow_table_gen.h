@@ -18,8 +18,10 @@ struct PowTableData {
 };
 
 // The smallest table (largest step) whose error over every Q20 input stays
-// within max_error_levels (in 8-bit levels of a full-scale specular term).
-PowTableData make_pow_table(double s, double max_error_levels = 0.45);
+// within max_error_levels (in 8-bit levels of a full-scale specular term;
+// the default is QR_POW_TABLE_ERROR_MILLI / 1000, config.h). The table's
+// layout follows QR_POW_METHOD (pow_table.h).
+PowTableData make_pow_table(double s, double max_error_levels = QR_POW_TABLE_ERROR_MILLI / 1000.0);
 
 // max |pow_lookup(t, x) - x^s| * 255 over every Q20 input (the method
 // selected by QR_POW_METHOD).

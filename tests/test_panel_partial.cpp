@@ -3,7 +3,11 @@
 // bytes each strategy sends are exact; the model itself catches mistakes.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdint>
+#include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <random>
 #include <vector>
@@ -259,6 +263,92 @@ TEST(PanelModel, ByteOrderAndColourFlags) {
     EXPECT_EQ(m.ram(5, 6), px);  // stored big-endian-decoded as sent
     m.command(dcs::kInversionOff);  // the IPS glass now shows the complement
     EXPECT_EQ(m.visible(Rotation::r0, false)[6 * 240 + 5], static_cast<uint16_t>(~px));
+}
+
+}  // namespace
+
+namespace {
+
+std::string temp_path(const char* name) {
+    return (std::filesystem::temp_directory_path() / (std::string("qraster_cap_") + std::to_string(getpid()) + "_" + name)).string();
+}
+
+TEST(Capture, WrittenAtomicallyAndReadBack) {
+    const std::string path = temp_path("a.cap");
+    {
+        qr::panel::CaptureTransport cap;
+        ASSERT_TRUE(cap.open(path)) << cap.error();
+        EXPECT_TRUE(std::filesystem::exists(path + ".tmp"));
+        EXPECT_FALSE(std::filesystem::exists(path));
+        const uint8_t cmd = 0x2C, px[3] = {1, 2, 3};
+        ASSERT_TRUE(cap.metadata("panel=st7789-240x240 rotation=90"));
+        ASSERT_TRUE(cap.reset(true));
+        cap.delay_ms(10);
+        ASSERT_TRUE(cap.write(false, &cmd, 1));
+        ASSERT_TRUE(cap.write(true, px, 3));
+        ASSERT_TRUE(cap.backlight(true));
+        ASSERT_TRUE(cap.mark_frame(7));
+        ASSERT_TRUE(cap.close()) << cap.error();
+    }
+    EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+    std::vector<qr::panel::CaptureRecord> r;
+    std::string err;
+    ASSERT_TRUE(qr::panel::read_capture(path, r, &err)) << err;
+    ASSERT_EQ(r.size(), 7u);
+    EXPECT_EQ(qr::panel::metadata_value(std::string(r[0].bytes.begin(), r[0].bytes.end()), "rotation"), "90");
+    EXPECT_EQ(r[1].tag, 'R');
+    EXPECT_EQ(r[1].bytes, std::vector<uint8_t>{1});
+    EXPECT_EQ(r[2].tag, 'T');
+    EXPECT_EQ(r[2].bytes, (std::vector<uint8_t>{10, 0, 0, 0}));
+    EXPECT_EQ(r[3].tag, 'C');
+    EXPECT_EQ(r[4].tag, 'D');
+    EXPECT_EQ(r[4].bytes, (std::vector<uint8_t>{1, 2, 3}));
+    EXPECT_EQ(r[5].tag, 'B');
+    EXPECT_EQ(r[6].tag, 'F');
+    EXPECT_EQ(r[6].bytes, (std::vector<uint8_t>{7, 0, 0, 0}));
+
+    // Truncated: the reader says where.
+    std::filesystem::resize_file(path, std::filesystem::file_size(path) - 2);
+    EXPECT_FALSE(qr::panel::read_capture(path, r, &err));
+    EXPECT_NE(err.find("truncated record"), std::string::npos) << err;
+    std::filesystem::remove(path);
+}
+
+TEST(Capture, AbandonedCaptureLeavesNothing) {
+    const std::string path = temp_path("b.cap");
+    {
+        qr::panel::CaptureTransport cap;
+        ASSERT_TRUE(cap.open(path));
+        const uint8_t b = 0;
+        ASSERT_TRUE(cap.write(true, &b, 1));
+    }
+    EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+    EXPECT_FALSE(std::filesystem::exists(path));
+    std::vector<qr::panel::CaptureRecord> r;
+    std::string err;
+    EXPECT_FALSE(qr::panel::read_capture(path, r, &err));
+    EXPECT_EQ(err, path + ": No such file or directory");
+}
+
+TEST(Capture, NotACapture) {
+    const std::string path = temp_path("c.cap");
+    { std::FILE* f = std::fopen(path.c_str(), "wb"); std::fputs("P6 not a capture", f); std::fclose(f); }
+    std::vector<qr::panel::CaptureRecord> r;
+    std::string err;
+    EXPECT_FALSE(qr::panel::read_capture(path, r, &err));
+    EXPECT_EQ(err, path + ": not a qraster capture (no QRCAP01 header)");
+    std::filesystem::remove(path);
+}
+
+TEST(DcsPanel, RectangleOutsideThePanelIsRefused) {
+    PanelModel m(kSt7789_240x240);
+    ModelTransport bus(m);
+    uint8_t scratch[64];
+    DcsPanel p(bus, kSt7789_240x240, scratch, sizeof scratch);
+    ASSERT_TRUE(p.init(Rotation::r0, false));
+    std::vector<uint16_t> fb(240 * 240);
+    EXPECT_FALSE(p.write_rect(fb.data(), 240, 200, 0, 41, 1));
+    EXPECT_TRUE(p.write_rect(fb.data(), 240, 200, 0, 40, 1));
 }
 
 }  // namespace

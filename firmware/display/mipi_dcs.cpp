@@ -126,6 +126,7 @@ bool DcsPanel::write_pixels(const uint16_t* pixels, uint32_t count) {
 
 bool DcsPanel::write_rect(const uint16_t* fb, uint32_t stride, uint16_t x, uint16_t y, uint16_t w, uint16_t h) {
     if (w == 0 || h == 0) return true;
+    if (static_cast<uint32_t>(x) + w > width_ || static_cast<uint32_t>(y) + h > height_ || stride < width_) return false;
     if (!set_window(x, y, static_cast<uint16_t>(x + w - 1), static_cast<uint16_t>(y + h - 1))) return false;
     if (!begin_write()) return false;
     // Rows go out back to back through the scratch buffer, so a narrow

@@ -10,8 +10,10 @@ extern "C" {
 void qr_board_fault(void);        // a fault or an unexpected exception
 void qr_board_exit(int status);   // main returned
 
-// Bytes of stack used so far (the painted stack's high-water mark).
+// Bytes of stack used so far (the painted stack's high-water mark; equal to
+// qr_stack_size() when the stack overflowed into .bss).
 uint32_t qr_stack_used(void);
+uint32_t qr_stack_size(void);
 
 #ifdef __cplusplus
 }

@@ -17,15 +17,14 @@ void qr_profile_reset(void) {
     qr_profile.last = QR_SYST_CVR;
 }
 
-// 2 * n instructions: n times (subs, bne); ARMv6-M and ARMv7-M alike.
 static uint32_t loop_ticks(uint32_t n) {
     const uint32_t t0 = qr_ticks_now();
-    __asm volatile("1: subs %0, %0, #1\n\tbne 1b" : "+l"(n) : : "cc");
+    qr_count_loop(n);
     return qr_ticks_since(t0);
 }
 
 QrCalibration qr_calibrate(void) {
-    // The difference of two loops cancels the cost of reading the counter.
+    // The difference of two loops cancels the cost of the call and of reading the counter.
     const uint32_t n1 = 25000, n2 = 125000;
     const uint32_t t1 = loop_ticks(n1), t2 = loop_ticks(n2);
     QrCalibration c;

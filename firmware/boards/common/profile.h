@@ -39,6 +39,7 @@ static inline void qr_profile_mark(int stage) {
 }
 
 void qr_ticks_start(void);  // SysTick free-running on the processor clock
+void qr_count_loop(uint32_t n);  // count_loop.S: n > 0 times (subs, bne), 2n instructions
 void qr_profile_reset(void);
 
 // Ticks for a loop of known instruction count: instructions = ticks * milli / 1000.

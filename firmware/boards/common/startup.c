@@ -22,11 +22,14 @@ void Reset_Handler(void) {
     for (uint32_t *src = __data_load, *dst = __data_start; dst < __data_end;) *dst++ = *src++;
     for (uint32_t* dst = __bss_start; dst < __bss_end;) *dst++ = 0;
     // Paint the stack below the current frame (the reset handler's own use is tiny).
-    for (volatile uint32_t* p = __stack_bottom; p < __stack_top - 64;) *p++ = STACK_PAINT;
+    const uintptr_t paint_end = (uintptr_t)__stack_top - 256;
+    for (volatile uint32_t* p = __stack_bottom; (uintptr_t)p < paint_end;) *p++ = STACK_PAINT;
     for (void (**f)(void) = __init_array_start; f < __init_array_end; ++f) (*f)();
     qr_board_exit(main());
     for (;;) __asm volatile("wfi");
 }
+
+uint32_t qr_stack_size(void) { return (uint32_t)((__stack_top - __stack_bottom) * 4); }
 
 uint32_t qr_stack_used(void) {
     const uint32_t* p = __stack_bottom;

@@ -38,7 +38,7 @@ public:
     void clear() { len_ = 0, buf_[0] = 0; }
 
 private:
-    static constexpr uint32_t kCap = 255;
+    static constexpr uint32_t kCap = 511;
     char buf_[kCap + 1] = {};
     uint32_t len_ = 0;
 };

@@ -46,8 +46,14 @@ if(NOT QR_PANEL_ONLY)
   target_link_libraries(qraster_panel_embedded PUBLIC qraster_host)
 
   # The cross builds under qemu-user give the same capture as this build
-  # (the script configures and builds them, then compares).
-  foreach(arch armhf arm64)
+  # (the script configures and builds them, then compares). Not in the
+  # sanitizer build: it would only rebuild the same cross trees.
+  if(QR_SANITIZE)
+    set(qr_cross_arches "")
+  else()
+    set(qr_cross_arches armhf arm64)
+  endif()
+  foreach(arch IN LISTS qr_cross_arches)
     add_test(NAME panel_cross_${arch}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cross_check.sh ${arch} ${PROJECT_SOURCE_DIR}
               $<TARGET_FILE:qraster-panel> ${QR_PANEL_SCENE_OUT})

@@ -18,14 +18,21 @@ bool CaptureTransport::open(const std::string& path) {
     tmp_ = path + ".tmp";
     file_ = std::fopen(tmp_.c_str(), "wb");
     if (!file_) return error_ = tmp_ + ": " + std::strerror(errno) + " — is the folder there and writable?", false;
-    static char buffer[1 << 16];
-    std::setvbuf(file_, buffer, _IOFBF, sizeof buffer);
+    buffer_.resize(1 << 16);
+    std::setvbuf(file_, buffer_.data(), _IOFBF, buffer_.size());
+    failed_ = false;
     if (std::fwrite(kCaptureMagic, 1, 8, file_) != 8) return error_ = tmp_ + ": " + std::strerror(errno), false;
     return true;
 }
 
 bool CaptureTransport::close() {
     if (!file_) return error_.empty();
+    if (failed_) {
+        std::fclose(file_);
+        file_ = nullptr;
+        std::remove(tmp_.c_str());
+        return false;  // error_ says why
+    }
     const bool flushed = std::fflush(file_) == 0 && !std::ferror(file_);
     const int saved = errno;
     const bool closed = std::fclose(file_) == 0;
@@ -45,10 +52,12 @@ bool CaptureTransport::close() {
 
 bool CaptureTransport::record(char tag, const void* payload, uint32_t length) {
     if (!file_) return error_ = "capture not open", false;
+    if (failed_) return false;
     const uint8_t head[5] = {static_cast<uint8_t>(tag), static_cast<uint8_t>(length), static_cast<uint8_t>(length >> 8),
                              static_cast<uint8_t>(length >> 16), static_cast<uint8_t>(length >> 24)};
     if (std::fwrite(head, 1, 5, file_) != 5 || (length && std::fwrite(payload, 1, length, file_) != length)) {
         error_ = tmp_ + ": " + std::strerror(errno);
+        failed_ = true;
         return false;
     }
     return true;
@@ -104,9 +113,11 @@ bool read_capture(const std::string& path, std::vector<CaptureRecord>& records, 
         if (all.size() - pos < 5) return fail("truncated record header at byte " + std::to_string(pos));
         const char tag = static_cast<char>(all[pos]);
         const uint32_t len = all[pos + 1] | (all[pos + 2] << 8) | (all[pos + 3] << 16) | (static_cast<uint32_t>(all[pos + 4]) << 24);
-        if (std::strchr("MCDRBTF", tag) == nullptr || tag == 0)
-            return fail("unknown record tag 0x" + std::to_string(static_cast<unsigned>(static_cast<uint8_t>(tag))) + " at byte " +
-                        std::to_string(pos));
+        if (std::strchr("MCDRBTF", tag) == nullptr || tag == 0) {
+            char b[64];
+            std::snprintf(b, sizeof b, "unknown record tag 0x%02X at byte %zu", static_cast<unsigned>(all[pos]), pos);
+            return fail(b);
+        }
         pos += 5;
         if (all.size() - pos < len) return fail("truncated record at byte " + std::to_string(pos - 5));
         records.push_back({tag, std::vector<uint8_t>(all.begin() + pos, all.begin() + pos + len)});

@@ -49,6 +49,8 @@ private:
     bool record(char tag, const void* payload, uint32_t length);
 
     std::FILE* file_ = nullptr;
+    std::vector<char> buffer_;
+    bool failed_ = false;  // a record could not be written: every later call fails
     std::string path_, tmp_, error_;
 };
 

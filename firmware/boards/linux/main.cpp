@@ -45,7 +45,7 @@ struct UsageError : std::runtime_error {
 
 const char* kHelp =
     "usage: qraster-panel [--panel NAME] [--spi DEV | --capture FILE] [--gpiochip CHIP] [--dc N] [--reset N]\n"
-    "                     [--backlight N] [--speed HZ] [--rotation 0|90|180|270] [--mirror] [--mode M]\n"
+    "                     [--backlight N] [--speed HZ] [--spi-mode N] [--rotation 0|90|180|270] [--mirror] [--mode M]\n"
     "                     [--scene FILE.gltf] [--frames N] [--step DEG] [--partial spans|rect|off]\n"
     "                     [--window-cost BYTES] [--stats]\n"
     "  --panel NAME        st7789-240x240 (default), st7789-240x320, ili9341-320x240 (--list-panels)\n"
@@ -54,6 +54,7 @@ const char* kHelp =
     "  --gpiochip CHIP     GPIO chip of the D/C, reset and backlight lines (default gpiochip0)\n"
     "  --dc N --reset N --backlight N   line offsets (default 25, 27, 24; -1 = not connected)\n"
     "  --speed HZ          SPI clock (default: the panel's rated maximum)\n"
+    "  --spi-mode N        SPI mode 0..3 (default 0; modules without a CS pin usually need 3)\n"
     "  --rotation R        turn the image R degrees clockwise on the glass (default 0); --mirror flips it\n"
     "  --mode M            diffuse, gouraud or phong (default phong)\n"
     "  --scene FILE        glTF scene (default: the bunny)\n"
@@ -62,13 +63,15 @@ const char* kHelp =
     "  --partial P         spans (default), rect (bounding rectangle) or off (full frames)\n"
     "  --window-cost B     extra bytes a new window is worth when merging spans (default 0)\n"
     "  --stats             per frame: bytes sent (and what the other strategies would send), the\n"
-    "                      frame rate those bytes allow at the SPI clock, and the render time\n";
+    "                      frame rate those bytes allow at the SPI clock, the measured send time\n"
+    "                      (on spidev: bytes plus the cost of each transfer) and the render time\n";
 
 struct Options {
     const PanelSpec* panel = &kSt7789_240x240;
     std::string spi = "/dev/spidev0.0", capture, gpiochip = "gpiochip0", scene;
     int dc = 25, reset = 27, backlight = 24;
     uint32_t speed = 0;
+    uint8_t spi_mode = 0;
     Rotation rotation = Rotation::r0;
     bool mirror = false, stats = false;
     qr::Shading shading = qr::Shading::phong;
@@ -115,6 +118,7 @@ Options parse(int argc, char** argv) {
         else if (a == "--dc") o.dc = static_cast<int>(parse_long(a, value(), 0, 1023));
         else if (a == "--reset") o.reset = static_cast<int>(parse_long(a, value(), -1, 1023));
         else if (a == "--backlight") o.backlight = static_cast<int>(parse_long(a, value(), -1, 1023));
+        else if (a == "--spi-mode") o.spi_mode = static_cast<uint8_t>(parse_long(a, value(), 0, 3));
         else if (a == "--speed") o.speed = static_cast<uint32_t>(parse_long(a, value(), 1000, 200000000));
         else if (a == "--rotation") {
             const long r = parse_long(a, value(), 0, 270);
@@ -221,6 +225,7 @@ int run(const Options& o) {
         qr::panel::SpiConfig cfg;
         cfg.device = o.spi;
         cfg.speed_hz = o.speed;
+        cfg.mode = o.spi_mode;
         if (!spi.open(cfg)) throw std::runtime_error(spi.error());
         bus = &linux_bus;
     }
@@ -259,7 +264,7 @@ int run(const Options& o) {
 
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
-    double sum_render_ms = 0, sum_bytes[3] = {0, 0, 0};
+    double sum_render_ms = 0, sum_bytes[3] = {0, 0, 0}, sum_transfers[3] = {0, 0, 0};
     long counted = 0, frame = 0;
     const double bits_per_s = static_cast<double>(o.speed);
     for (; !g_stop && (o.frames == 0 || frame < o.frames); ++frame) {
@@ -283,29 +288,32 @@ int run(const Options& o) {
 
         const uint32_t before = total_bytes(panel.counts()), transfers_before = panel.counts().transfers;
         UpdateResult ur{};
+        const auto t1 = std::chrono::steady_clock::now();
         if (!send_frame(panel, cur, prev, o.partial, &ur, o.window_cost)) fail_run("frame " + std::to_string(frame));
+        const double send_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
         if (!o.capture.empty() && !capture.mark_frame(static_cast<uint32_t>(frame))) fail_run("capture");
         const uint32_t sent = total_bytes(panel.counts()) - before;
 
         if (o.stats) {
-            uint32_t alt[3];
+            uint32_t alt[3], alt_transfers[3];
             for (int k = 0; k < 3; ++k) {
-                const uint32_t b0 = total_bytes(shadow[k]->counts());
+                const uint32_t b0 = total_bytes(shadow[k]->counts()), t0 = shadow[k]->counts().transfers;
                 send_frame(*shadow[k], cur, prev, modes[k], nullptr, o.window_cost);
                 alt[k] = total_bytes(shadow[k]->counts()) - b0;
+                alt_transfers[k] = shadow[k]->counts().transfers - t0;
             }
             const double bus_ms = sent * 8.0 / bits_per_s * 1e3;
             const double bus_fps = sent ? 1e3 / bus_ms : INFINITY;
             const double render_fps = 1e3 / render_ms;
             std::printf("frame %ld: sent %s B in %u windows, %u transfers (%s) | full %s, spans %s, rect %s B | bus %.2f ms = %.0f fps "
-                        "at %.1f MHz | render %.2f ms = %.0f fps | limit: %s\n",
+                        "at %.1f MHz (measured send %.2f ms) | render %.2f ms = %.0f fps | limit: %s\n",
                         frame, grouped(sent).c_str(), ur.windows, panel.counts().transfers - transfers_before, o.partial_name,
                         grouped(alt[0]).c_str(), grouped(alt[1]).c_str(), grouped(alt[2]).c_str(), bus_ms, bus_fps, o.speed / 1e6,
-                        render_ms, render_fps, bus_fps < render_fps ? "bus" : "render");
+                        send_ms, render_ms, render_fps, bus_fps < render_fps ? "bus" : "render");
             if (frame > 0) {  // frame 0 is always a full frame
                 ++counted;
                 sum_render_ms += render_ms;
-                for (int k = 0; k < 3; ++k) sum_bytes[k] += alt[k];
+                for (int k = 0; k < 3; ++k) sum_bytes[k] += alt[k], sum_transfers[k] += alt_transfers[k];
             }
         }
     }
@@ -314,8 +322,8 @@ int run(const Options& o) {
         std::printf("mean over frames 1..%ld at %.1f MHz:", frame - 1, o.speed / 1e6);
         for (int k = 0; k < 3; ++k) {
             const double b = sum_bytes[k] / counted;
-            std::printf(" %s %s B/frame (%.0f fps)%s", names[k], grouped(static_cast<uint64_t>(b + 0.5)).c_str(),
-                        bits_per_s / (8.0 * b), k < 2 ? "," : ";");
+            std::printf(" %s %s B/frame in %.0f transfers (%.0f fps)%s", names[k], grouped(static_cast<uint64_t>(b + 0.5)).c_str(),
+                        sum_transfers[k] / counted, bits_per_s / (8.0 * b), k < 2 ? "," : ";");
         }
         std::printf(" render %.2f ms/frame (%.0f fps)\n", sum_render_ms / counted, 1e3 * counted / sum_render_ms);
     }

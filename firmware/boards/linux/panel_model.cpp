@@ -23,6 +23,7 @@ PanelModel::PanelModel(const PanelSpec& spec) : spec_(spec), ram_(static_cast<si
     for (uint32_t r = 0; r < spec.ram_height; ++r)
         for (uint32_t c = 0; c < spec.ram_width; ++c) ram_[r * spec.ram_width + c] = power_on_pattern(c, r);
     soft_reset();
+    since_reset_ms_ = 1000;  // powered up long ago
 }
 
 void PanelModel::error(const std::string& e) {
@@ -179,6 +180,7 @@ std::vector<uint16_t> PanelModel::visible(Rotation rot, bool mirror) const {
             }
             uint32_t pc, pr;
             physical(g.madctl, gx + g.column_offset, gy + g.row_offset, &pc, &pr);
+            if (pc >= spec_.ram_width || pr >= spec_.ram_height) continue;  // a spec whose rotation 0 leaves the RAM: black
             uint16_t v = ram_[pr * spec_.ram_width + pc];
             if (swap_rb) v = static_cast<uint16_t>((v & 0x07E0) | (v >> 11) | ((v & 0x1F) << 11));
             if (invert) v = static_cast<uint16_t>(~v);

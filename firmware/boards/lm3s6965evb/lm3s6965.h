@@ -6,6 +6,7 @@
 namespace lm3s {
 
 inline volatile uint32_t& reg(uint32_t address) { return *reinterpret_cast<volatile uint32_t*>(address); }
+inline uint32_t read(uint32_t address) { return reg(address); }
 
 // System control.
 constexpr uint32_t kSysctl = 0x400FE000;

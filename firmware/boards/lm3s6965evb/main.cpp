@@ -19,7 +19,8 @@ static_assert(sizeof(qr::pixel_t) == 1, "the OLED firmware renders GRAY4");
 
 // 64 KB of RAM: 8 KB colour + 16 KB depth + the vertex cache (direct-mapped,
 // fewer entries than vertices; the core gives identical output) + stack.
-constexpr uint16_t kCacheEntries = QR_OLED_CACHE_ENTRIES;
+constexpr uint16_t kCacheEntries = QR_OLED_CACHE_BYTES / sizeof(qr::VertexCacheEntry);
+static_assert(kCacheEntries > 0, "QR_OLED_CACHE_BYTES holds no cache entry");
 qr::pixel_t g_color[kW * kH];
 qr::depth_t g_depth[kW * kH];
 qr::VertexCacheEntry g_cache[kCacheEntries];
@@ -63,16 +64,20 @@ int main() {
       << (drawn ? "" : " RENDER FAILED") << " instructions=" << qr_ticks_to_instructions(&cal, ticks)
       << " (instructions/tick ";
     t.milli(cal.milli_instructions_per_tick);
-    t << ") shaded=" << stats.shaded << " cache=" << kCacheEntries << "/" << qr_scene::kVertexCount << "\n";
+    const auto in = [&](uint32_t tk) { return qr_ticks_to_instructions(&cal, tk); };
+    t << ") vertex=" << in(qr_profile.ticks[qr::kStageVertex]) << " setup=" << in(qr_profile.ticks[qr::kStageSetup])
+      << " pixel=" << in(qr_profile.ticks[qr::kStagePixel]) << " shaded=" << stats.shaded << " cache=" << kCacheEntries
+      << "/" << qr_scene::kVertexCount << " entries\n";
     uart_puts(t.c_str());
 
     g_ssi.init();
     qr::display::Ssd0323 panel(g_ssi);
     const bool shown = panel.init() && panel.draw_gray4(g_color, kW, 0, 0, kW, kH);
     t.clear();
-    t << "qraster-lm3s: stack_used=" << qr_stack_used() << "\n";
+    const bool stack_ok = qr_stack_used() < qr_stack_size();
+    t << "qraster-lm3s: stack_used=" << qr_stack_used() << " of " << qr_stack_size() << (stack_ok ? "\n" : " OVERFLOW\n");
     uart_puts(t.c_str());
     // The test harness waits for this line before taking the screendump.
-    uart_puts(shown && drawn ? "qraster-lm3s: oled: frame sent\n" : "qraster-lm3s: oled: FAILED\n");
+    uart_puts(shown && drawn && stack_ok ? "qraster-lm3s: oled: frame sent\n" : "qraster-lm3s: oled: FAILED\n");
     for (;;) __asm volatile("wfi");
 }

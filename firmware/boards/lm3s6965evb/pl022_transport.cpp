@@ -11,7 +11,7 @@ constexpr uint32_t kPinDc = 1u << 7;                                      // por
 constexpr uint32_t kPinSdCs = 1u << 0;                                    // port D
 
 void drain_rx() {
-    while (reg(kSsi0 + kSsiSr) & kSsiSrRne) (void)reg(kSsi0 + kSsiDr);
+    while (reg(kSsi0 + kSsiSr) & kSsiSrRne) (void)read(kSsi0 + kSsiDr);
 }
 void wait_idle() {
     while (reg(kSsi0 + kSsiSr) & kSsiSrBsy) drain_rx();
@@ -22,7 +22,7 @@ void wait_idle() {
 void Pl022Transport::init() {
     reg(kRcgc1) |= kRcgc1Ssi0;
     reg(kRcgc2) |= kRcgc2GpioA | kRcgc2GpioC | kRcgc2GpioD;
-    (void)reg(kRcgc2);  // a few cycles before the peripherals may be touched
+    (void)read(kRcgc2);  // a few cycles before the peripherals may be touched
 
     // SSI pins to the SSI (alternate function), 8 mA, pull-up as the vendor driver does.
     const uint32_t ssi = kPinClk | kPinFss | kPinTx;
@@ -63,10 +63,8 @@ bool Pl022Transport::reset(bool) { return true; }      // no reset line on this 
 bool Pl022Transport::backlight(bool) { return true; }  // an OLED: no backlight
 
 void Pl022Transport::delay_ms(uint32_t ms) {
-    // SysTick runs free on the system clock (qr_ticks_start).
-    for (; ms; --ms) {
-        const uint32_t t0 = qr_ticks_now();
-        while (qr_ticks_since(t0) < kSysClockHz / 1000) {
-        }
-    }
+    // A loop of (subs, bne): 3 cycles per iteration on the Cortex-M3 (as the
+    // vendor library's SysCtlDelay). No device register is polled, which
+    // under QEMU's -icount would be slow in real time.
+    for (; ms; --ms) qr_count_loop(kSysClockHz / 1000 / 3);
 }

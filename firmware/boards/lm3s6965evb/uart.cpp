@@ -7,7 +7,7 @@ using namespace lm3s;
 void uart_init() {
     reg(kRcgc1) |= kRcgc1Uart0;
     reg(kRcgc2) |= kRcgc2GpioA;
-    (void)reg(kRcgc2);
+    (void)read(kRcgc2);
     reg(kGpioA + kGpioAfsel) |= 3u;  // PA0 U0Rx, PA1 U0Tx
     reg(kGpioA + kGpioDen) |= 3u;
     reg(kUart0 + kUartCtl) = 0;

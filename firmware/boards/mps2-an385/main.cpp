@@ -113,7 +113,10 @@ int main() {
                   << " vertices=" << vertices;
                 report.line(t);
             }
-        t << "stack_used=" << qr_stack_used() << " failures=" << failures;
+        const bool stack_ok = qr_stack_used() < qr_stack_size();
+        failures += !stack_ok;
+        t << "stack_used=" << qr_stack_used() << " of " << qr_stack_size() << (stack_ok ? "" : " OVERFLOW")
+          << " failures=" << failures;
         report.line(t);
         failures += !report.ok();
     }

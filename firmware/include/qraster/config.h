@@ -32,17 +32,36 @@
 #define QR_UNIT_FRAC 30
 #endif
 
-// Reciprocal square root: index bits of the seed table and Newton steps.
+// Reciprocal square root: index bits of the seed table (2..12; the table has
+// 3 * 2^(bits - 2) entries) and Newton steps (0..3; 0 returns the seed).
 #ifndef QR_RSQRT_TABLE_BITS
 #define QR_RSQRT_TABLE_BITS 8
 #endif
 #ifndef QR_RSQRT_NEWTON
 #define QR_RSQRT_NEWTON 2
 #endif
+// 1: the Newton steps of rsqrt_q30 use 32x32->32 products only (what ARMv6-M
+// multiplies in one instruction; 64-bit products call __aeabi_lmul there).
+// The operands are cut to 16 bits, so the result keeps about 14 significant
+// bits (relative error below 2^-14) however many steps run. 0 (the default):
+// 64-bit products, about 1e-8 relative error with the default table and steps.
+#ifndef QR_RSQRT_32BIT
+#define QR_RSQRT_32BIT 0
+#endif
 
 // Specular power: 0 = table indexed by 1 - x with linear interpolation (the
 // default), 1 = table without interpolation (nearest entry), 2 = repeated
-// squaring (exact for integer s, no table).
+// squaring (exact for integer s, no table), 3 = table indexed by x itself,
+// uniform over [0, 1], with linear interpolation: about the same step as
+// method 0 for the same error bound, but it spans all of [0, 1] instead of
+// the highlight's u < ln(1020) / s, so it is roughly s / 7 times larger.
 #ifndef QR_POW_METHOD
 #define QR_POW_METHOD 0
+#endif
+// Error bound of the generated pow table, in thousandths of an 8-bit level of
+// a full-scale specular term (host/pow_table_gen.h's make_pow_table default):
+// the generator picks the largest power-of-two step whose exhaustive error
+// over every Q20 input stays within it. Smaller bounds give larger tables.
+#ifndef QR_POW_TABLE_ERROR_MILLI
+#define QR_POW_TABLE_ERROR_MILLI 450
 #endif

@@ -7,6 +7,11 @@
 // conversion) from s so that linear interpolation stays within the error
 // bound. Its size is therefore set by the exponent, roughly 60 entries for
 // any s, and the interval it covers shrinks as s grows.
+//
+// QR_POW_METHOD (config.h) selects the lookup. With 3 the table is instead
+// indexed by x itself, uniform over all of [0, 1] (entry i at x = i *
+// 2^step_shift): the textbook layout, kept to measure what indexing by 1 - x
+// saves.
 #pragma once
 #include <stdint.h>
 
@@ -14,12 +19,14 @@
 
 namespace qr {
 
+static_assert(QR_POW_METHOD >= 0 && QR_POW_METHOD <= 3, "QR_POW_METHOD must be 0, 1, 2 or 3 (config.h)");
+
 constexpr int kPowInputFrac = 20;
 constexpr uint32_t kPowOne = 1u << kPowInputFrac;
 
 struct PowTable {
-    const uint32_t* value;  // x^s at u = i * 2^step_shift, Q16 (65536 = 1.0)
-    uint16_t count;         // entries; u beyond (count - 1) steps gives 0
+    const uint32_t* value;  // x^s at u = i * 2^step_shift, Q16 (65536 = 1.0) (method 3: at x = i * 2^step_shift)
+    uint16_t count;         // entries; u beyond (count - 1) steps gives 0 (method 3: 2^(20 - step_shift) + 1)
     uint8_t step_shift;     // log2 of the step in Q20 units of u, >= 1
     uint16_t exponent;      // s, for the repeated-squaring method
 };
@@ -36,6 +43,13 @@ inline uint32_t pow_lookup(const PowTable& t, int32_t x_q20) {
         base = (base * base + (1ull << 29)) >> 30;
     }
     return static_cast<uint32_t>((acc + (1u << 13)) >> 14);
+#elif QR_POW_METHOD == 3
+    // Indexed by x, linear interpolation; the table increases with x.
+    const uint32_t i = x >> t.step_shift;
+    if (i + 1 >= t.count) return t.value[t.count - 1];  // x = 1
+    const uint32_t a = t.value[i], b = t.value[i + 1];
+    const uint32_t frac = x & ((1u << t.step_shift) - 1);
+    return a + static_cast<uint32_t>((static_cast<uint64_t>(b - a) * frac + (1u << (t.step_shift - 1))) >> t.step_shift);
 #else
     const uint32_t u = kPowOne - x;
     const uint32_t i = u >> t.step_shift;

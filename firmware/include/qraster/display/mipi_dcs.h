@@ -117,7 +117,8 @@ public:
     bool begin_write();
     // Pixel data (after begin_write), big-endian on the wire.
     bool write_pixels(const uint16_t* pixels, uint32_t count);
-    // A rectangle of a framebuffer (stride in pixels): window, RAMWR, rows.
+    // A rectangle of a framebuffer at least the panel's size (stride in pixels):
+    // window, RAMWR, rows. False if the rectangle leaves the panel.
     bool write_rect(const uint16_t* fb, uint32_t stride, uint16_t x, uint16_t y, uint16_t w, uint16_t h);
 
     uint16_t width() const { return width_; }

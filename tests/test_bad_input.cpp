@@ -1,0 +1,697 @@
+// Hostile and unusual scene files (issue 6): each case with its exact
+// outcome, through load_gltf_scene, convert_scene and a render. The loader's
+// basic checks are in test_gltf_scene.cpp; these are the cases it does not
+// cover: external buffers, the GLB BIN chunk, accessor layouts and types,
+// strips and fans end to end, empty meshes, the core's limits (uint16
+// indices, the fixed-point ranges), defaults, a camera inside the mesh, and
+// files with several meshes, cameras and lights.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "convert.h"
+#include "gltf_scene.h"
+#include "reference.h"
+#include "scene.h"
+#include "simulate.h"
+#include "test_scenes.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using qr::host::Scene;
+
+constexpr int kByte = 5120, kUByte = 5121, kShort = 5122, kUShort = 5123, kFloat = 5126;
+
+// ------------------------------------------------------------ building files
+
+std::string base64(const std::vector<unsigned char>& d) {
+    static const char* abc = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (size_t i = 0; i < d.size(); i += 3) {
+        const uint32_t n = uint32_t{d[i]} << 16 | (i + 1 < d.size() ? uint32_t{d[i + 1]} << 8 : 0) |
+                           (i + 2 < d.size() ? uint32_t{d[i + 2]} : 0);
+        out += abc[n >> 18 & 63];
+        out += abc[n >> 12 & 63];
+        out += i + 1 < d.size() ? abc[n >> 6 & 63] : '=';
+        out += i + 2 < d.size() ? abc[n & 63] : '=';
+    }
+    return out;
+}
+
+void put32(std::vector<unsigned char>& out, uint32_t v) {
+    for (int b = 0; b < 4; ++b) out.push_back(static_cast<unsigned char>(v >> (8 * b)));
+}
+
+void write_bytes(const fs::path& p, const std::vector<unsigned char>& bytes) {
+    std::ofstream(p, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+}
+
+// A glTF document and its one binary buffer.
+struct Gltf {
+    json doc = {{"asset", {{"version", "2.0"}}},
+                {"scene", 0},
+                {"scenes", json::array({json{{"nodes", json::array({0})}}})},
+                {"nodes", json::array()},
+                {"meshes", json::array()},
+                {"accessors", json::array()},
+                {"bufferViews", json::array()}};
+    std::vector<unsigned char> bin;
+
+    int view(const void* data, size_t bytes, size_t stride = 0) {
+        while (bin.size() % 4) bin.push_back(0);
+        json v = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", bytes}};
+        if (stride) v["byteStride"] = stride;
+        const auto* p = static_cast<const unsigned char*>(data);
+        bin.insert(bin.end(), p, p + bytes);
+        doc["bufferViews"].push_back(v);
+        return static_cast<int>(doc["bufferViews"].size()) - 1;
+    }
+    int accessor(int view, int component, const char* type, size_t count, size_t offset = 0) {
+        doc["accessors"].push_back({{"bufferView", view},
+                                    {"componentType", component},
+                                    {"type", type},
+                                    {"count", count},
+                                    {"byteOffset", offset}});
+        return static_cast<int>(doc["accessors"].size()) - 1;
+    }
+    int vec3(const std::vector<float>& xyz) {
+        return accessor(view(xyz.data(), xyz.size() * sizeof(float)), kFloat, "VEC3", xyz.size() / 3);
+    }
+    template <class T>
+    int indices(const std::vector<T>& v, int component) {
+        return accessor(view(v.data(), v.size() * sizeof(T)), component, "SCALAR", v.size());
+    }
+    int node(const json& n) {
+        doc["nodes"].push_back(n);
+        return static_cast<int>(doc["nodes"].size()) - 1;
+    }
+    void mesh(const json& primitives, const std::string& name = "mesh") {
+        doc["meshes"].push_back({{"name", name}, {"primitives", primitives}});
+    }
+    void light(const json& l) {
+        doc["extensionsUsed"] = json::array({"KHR_lights_punctual"});
+        doc["extensions"]["KHR_lights_punctual"]["lights"].push_back(l);
+    }
+    json buffer(const std::string& uri) const { return {{"uri", uri}, {"byteLength", bin.size()}}; }
+
+    // .gltf with the buffer in an external file "<stem>.bin" next to it.
+    std::string write(const fs::path& path) {
+        doc["buffers"] = json::array({buffer(path.stem().string() + ".bin")});
+        write_bytes(fs::path(path).replace_extension(".bin"), bin);
+        std::ofstream(path, std::ios::binary) << doc.dump();
+        return path.string();
+    }
+    std::string write_embedded(const fs::path& path) {
+        doc["buffers"] = json::array({buffer("data:application/octet-stream;base64," + base64(bin))});
+        std::ofstream(path, std::ios::binary) << doc.dump();
+        return path.string();
+    }
+    std::vector<unsigned char> glb() {
+        doc["buffers"] = json::array({json{{"byteLength", bin.size()}}});
+        std::string text = doc.dump();
+        while (text.size() % 4) text += ' ';
+        std::vector<unsigned char> chunk = bin;
+        while (chunk.size() % 4) chunk.push_back(0);
+        std::vector<unsigned char> out;
+        put32(out, 0x46546C67);
+        put32(out, 2);
+        put32(out, static_cast<uint32_t>(12 + 8 + text.size() + 8 + chunk.size()));
+        put32(out, static_cast<uint32_t>(text.size()));
+        put32(out, 0x4E4F534A);
+        out.insert(out.end(), text.begin(), text.end());
+        put32(out, static_cast<uint32_t>(chunk.size()));
+        put32(out, 0x004E4942);
+        out.insert(out.end(), chunk.begin(), chunk.end());
+        return out;
+    }
+};
+
+json primitive(int position, int indices = -1, int mode = 4) {
+    json p = {{"attributes", {{"POSITION", position}}}, {"mode", mode}};
+    if (indices >= 0) p["indices"] = indices;
+    return p;
+}
+
+// Root node 0 "scene" with child node 1 "tri": one triangle in z = 0, facing +z.
+Gltf triangle_scene() {
+    Gltf g;
+    const int pos = g.vec3({0, 0, 0, 1, 0, 0, 0, 1, 0});
+    g.mesh(json::array({primitive(pos, g.indices<uint16_t>({0, 1, 2}, kUShort))}), "tri");
+    g.node({{"name", "scene"}, {"children", {1}}});
+    g.node({{"name", "tri"}, {"mesh", 0}});
+    return g;
+}
+
+// ------------------------------------------------------------ checks
+
+class BadInput : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir = fs::path(::testing::TempDir()) /
+              ("qr_bad_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+               std::to_string(getpid()));
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+    }
+    void TearDown() override {
+        std::error_code ec;
+        fs::permissions(dir, fs::perms::owner_all, fs::perm_options::add, ec);
+        fs::remove_all(dir, ec);
+    }
+    fs::path file(const std::string& name) const { return dir / name; }
+
+    fs::path dir;
+};
+
+// The SceneError message (one line), or a marker when loading succeeds.
+std::string load_error(const std::string& path) {
+    try {
+        qr::host::load_gltf_scene(path);
+    } catch (const qr::host::SceneError& e) {
+        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+        return e.what();
+    }
+    return "(loaded without error)";
+}
+
+// The ConvertError message (one line), or a marker when converting succeeds.
+std::string convert_error(const Scene& s) {
+    try {
+        qr::host::convert_scene(s);
+    } catch (const qr::host::ConvertError& e) {
+        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+        return e.what();
+    }
+    return "(converted without error)";
+}
+
+bool has_notice(const Scene& s, const std::string& text) {
+    return std::find(s.notices.begin(), s.notices.end(), text) != s.notices.end();
+}
+
+std::string all_notices(const Scene& s) {
+    std::string out;
+    for (const auto& n : s.notices) out += "\n  " + n;
+    return out;
+}
+
+long covered(const qr::host::SimFrame& f) { return std::count(f.covered.begin(), f.covered.end(), 1); }
+
+qr::host::SimFrame render(const Scene& s, int size = 64) {
+    const auto c = qr::host::convert_scene(s);
+    return qr::host::simulate(*c, qr::Shading::phong, qr::host::PixelFormat::rgb888, size, size);
+}
+
+// ------------------------------------------------------------ external buffers
+
+TEST_F(BadInput, MissingExternalBin) {
+    Gltf g = triangle_scene();
+    const std::string path = g.write(file("x.gltf"));
+    fs::remove(file("x.bin"));
+    EXPECT_EQ(load_error(path), path + ": buffers[0].uri: \"x.bin\": no such file");
+}
+
+TEST_F(BadInput, ExternalBinIsAFolder) {
+    Gltf g = triangle_scene();
+    const std::string path = g.write(file("x.gltf"));
+    fs::remove(file("x.bin"));
+    fs::create_directory(file("x.bin"));
+    EXPECT_EQ(load_error(path), path + ": buffers[0].uri: \"x.bin\": not a regular file");
+}
+
+TEST_F(BadInput, UnreadableExternalBin) {
+    if (geteuid() == 0) GTEST_SKIP() << "root reads a file without read permission";
+    Gltf g = triangle_scene();
+    const std::string path = g.write(file("x.gltf"));
+    fs::permissions(file("x.bin"), fs::perms::none);
+    EXPECT_EQ(load_error(path), path + ": buffers[0].uri: \"x.bin\": cannot be opened for reading");
+}
+
+TEST_F(BadInput, ExternalBinShorterThanByteLength) {
+    Gltf g = triangle_scene();
+    const std::string path = g.write(file("x.gltf"));
+    std::vector<unsigned char> half(g.bin.begin(), g.bin.begin() + 20);
+    write_bytes(file("x.bin"), half);
+    EXPECT_EQ(load_error(path), path + ": buffers[0].uri: \"x.bin\" has 20 bytes, byteLength says 42");
+}
+
+// ------------------------------------------------------------ GLB container
+
+TEST_F(BadInput, GlbBinChunkLengthBeyondTheFile) {
+    Gltf g = triangle_scene();
+    std::vector<unsigned char> b = g.glb();
+    const uint32_t json_len = b[12] | b[13] << 8 | b[14] << 16 | uint32_t{b[15]} << 24;
+    const size_t bin_header = 20 + json_len;
+    const uint32_t real = b[bin_header] | b[bin_header + 1] << 8;
+    b[bin_header] = static_cast<unsigned char>(real + 4);  // 4 bytes more than follow
+    write_bytes(file("b.glb"), b);
+    EXPECT_EQ(load_error(file("b.glb").string()), file("b.glb").string() + ": GLB chunk 1: bad chunk length " +
+                                                      std::to_string(real + 4) + ": only " + std::to_string(real) +
+                                                      " bytes follow its header");
+}
+
+TEST_F(BadInput, GlbJsonChunkLengthZero) {
+    Gltf g = triangle_scene();
+    std::vector<unsigned char> b = g.glb();
+    b[12] = b[13] = b[14] = b[15] = 0;
+    write_bytes(file("z.glb"), b);
+    EXPECT_EQ(load_error(file("z.glb").string()), file("z.glb").string() + ": GLB chunk 0: bad chunk length 0: " +
+                                                      std::to_string(b.size() - 20) + " bytes follow its header");
+}
+
+TEST_F(BadInput, GlbJsonChunkLengthTooShortCutsTheJson) {
+    Gltf g = triangle_scene();
+    std::vector<unsigned char> b = g.glb();
+    b[12] = 8, b[13] = b[14] = b[15] = 0;  // 8 bytes of JSON, then "garbage" where the BIN header should be
+    write_bytes(file("s.glb"), b);
+    EXPECT_EQ(load_error(file("s.glb").string()), file("s.glb").string() + ": GLB chunk 1: the second chunk is not BIN");
+}
+
+TEST_F(BadInput, GlbSecondChunkNotBin) {
+    Gltf g = triangle_scene();
+    std::vector<unsigned char> b = g.glb();
+    const uint32_t json_len = b[12] | b[13] << 8 | b[14] << 16 | uint32_t{b[15]} << 24;
+    b[20 + json_len + 4] = 'X';
+    write_bytes(file("n.glb"), b);
+    EXPECT_EQ(load_error(file("n.glb").string()), file("n.glb").string() + ": GLB chunk 1: the second chunk is not BIN");
+}
+
+TEST_F(BadInput, GlbWrongVersion) {
+    Gltf g = triangle_scene();
+    std::vector<unsigned char> b = g.glb();
+    b[4] = 1;
+    write_bytes(file("v.glb"), b);
+    EXPECT_EQ(load_error(file("v.glb").string()),
+              file("v.glb").string() + ": GLB header: version 1 is not supported (only 2)");
+}
+
+TEST_F(BadInput, GlbExtensionWithoutMagic) {
+    Gltf g = triangle_scene();
+    g.write_embedded(file("text.glb"));
+    EXPECT_EQ(load_error(file("text.glb").string()),
+              file("text.glb").string() + ": GLB header: bad magic: not a binary glTF file");
+}
+
+// ------------------------------------------------------------ accessors
+
+TEST_F(BadInput, AccessorByteOffsetPastItsView) {
+    Gltf g = triangle_scene();
+    g.doc["accessors"][0]["byteOffset"] = 40;  // the view has 36 bytes
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(load_error(path),
+              path + ": accessors[0]: 3 elements of 12 bytes, stride 12, from byteOffset 40 overrun bufferViews[0] (36 bytes)");
+}
+
+TEST_F(BadInput, StridedAccessorOverrunsByItsLastElement) {
+    // Stride 16 over a 36-byte view: elements at 0, 16, 32; the last needs bytes 32..43.
+    Gltf g = triangle_scene();
+    g.doc["bufferViews"][0]["byteStride"] = 16;
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(load_error(path),
+              path + ": accessors[0]: 3 elements of 12 bytes, stride 16, from byteOffset 0 overrun bufferViews[0] (36 bytes)");
+}
+
+TEST_F(BadInput, InterleavedAccessorsSharingAViewAreRead) {
+    // POSITION and NORMAL interleaved with stride 24: the strides overlap each
+    // other's elements, which glTF allows; each reads its own.
+    Gltf g;
+    const float data[] = {0, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 1, 0, 1, 0, 0, 0, 1};
+    const int v = g.view(data, sizeof data, 24);
+    const int pos = g.accessor(v, kFloat, "VEC3", 3, 0);
+    const int nrm = g.accessor(v, kFloat, "VEC3", 3, 12);
+    g.mesh(json::array({json{{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}}}));
+    g.node({{"name", "tri"}, {"mesh", 0}});
+    const Scene s = qr::host::load_gltf_scene(g.write(file("x.gltf")));
+    EXPECT_EQ(s.mesh.positions, (std::vector<glm::dvec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}));
+    EXPECT_EQ(s.mesh.normals, (std::vector<glm::dvec3>{{0, 0, 1}, {0, 0, 1}, {0, 0, 1}}));
+}
+
+TEST_F(BadInput, StrideNotAMultipleOfFour) {
+    Gltf g = triangle_scene();
+    g.doc["bufferViews"][0]["byteStride"] = 13;
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(load_error(path), path +
+                                    ": tinygltf: Invalid `byteStride' value. `byteStride' must be the multiple of "
+                                    "4 : 13");
+}
+
+TEST_F(BadInput, PositionsAsShorts) {
+    Gltf g = triangle_scene();
+    g.doc["accessors"][0]["componentType"] = kShort;
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(load_error(path), path +
+                                    ": meshes[0].primitives[0].attributes.POSITION: accessors[0] must be FLOAT VEC3, "
+                                    "not SHORT VEC3");
+}
+
+TEST_F(BadInput, NormalsAsVec2) {
+    Gltf g = triangle_scene();
+    const float n[] = {0, 1, 0, 1, 0, 1};
+    g.doc["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = g.accessor(g.view(n, sizeof n), kFloat, "VEC2", 3);
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(load_error(path), path +
+                                    ": meshes[0].primitives[0].attributes.NORMAL: accessors[2] must be FLOAT VEC3, not "
+                                    "FLOAT VEC2");
+}
+
+TEST_F(BadInput, SignedByteIndices) {
+    Gltf g = triangle_scene();
+    g.doc["accessors"][1]["componentType"] = kByte;
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(load_error(path), path +
+                                    ": meshes[0].primitives[0].indices: accessors[1] has component type BYTE; indices "
+                                    "must be UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+}
+
+TEST_F(BadInput, IndicesNotScalar) {
+    Gltf g = triangle_scene();
+    g.doc["accessors"][1]["type"] = "VEC3";
+    g.doc["accessors"][1]["count"] = 1;
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(load_error(path), path + ": meshes[0].primitives[0].indices: accessors[1] must be SCALAR, not VEC3");
+}
+
+TEST_F(BadInput, UnknownComponentType) {
+    Gltf g = triangle_scene();
+    g.doc["accessors"][0]["componentType"] = 9999;
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(load_error(path).rfind(path + ": tinygltf: ", 0), 0u) << load_error(path);
+}
+
+TEST_F(BadInput, AccessorIndexOutOfRange) {
+    Gltf g = triangle_scene();
+    g.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 7;
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(load_error(path),
+              path + ": meshes[0].primitives[0].attributes.POSITION: accessor 7 does not exist (2 accessors)");
+}
+
+TEST_F(BadInput, SparseAccessorRefused) {
+    Gltf g = triangle_scene();
+    const uint16_t idx[] = {1};
+    const float val[] = {5, 5, 5};
+    g.doc["accessors"][0]["sparse"] = {{"count", 1},
+                                       {"indices", {{"bufferView", g.view(idx, sizeof idx)}, {"componentType", kUShort}}},
+                                       {"values", {{"bufferView", g.view(val, sizeof val)}}}};
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(load_error(path), path + ": accessors[0]: sparse accessors are not supported");
+}
+
+// ------------------------------------------------------------ normals
+
+TEST_F(BadInput, AllZeroNormalsOfAFlatTriangleRenderLikeComputedOnes) {
+    Gltf g = triangle_scene();
+    g.doc["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = g.vec3({0, 0, 0, 0, 0, 0, 0, 0, 0});
+    const Scene s = qr::host::load_gltf_scene(g.write(file("x.gltf")));
+    EXPECT_EQ(s.mesh.normals, (std::vector<glm::dvec3>{{0, 0, 1}, {0, 0, 1}, {0, 0, 1}}));
+    EXPECT_TRUE(has_notice(s, "meshes[0]: 3 zero-length normals replaced by computed smooth normals")) << all_notices(s);
+    EXPECT_NO_THROW(qr::host::convert_scene(s));
+}
+
+TEST(BadConvert, ZeroLengthNormalInAHostSceneIsRefused) {
+    // Scenes built in code bypass the loader: convert_scene must not turn a
+    // zero normal into NaN and then into an arbitrary Q14 vector.
+    Scene s = qr::test::plane_scene(64);
+    qr::test::add_triangle(s.mesh, {0, 0, 0}, {10, 0, 0}, {0, 10, 0});
+    s.mesh.normals[1] = glm::dvec3(0.0);
+    EXPECT_EQ(convert_error(s), "mesh.normals[1]: (0, 0, 0) is not a direction (zero length or not finite)");
+    s.mesh.normals[1] = glm::dvec3(0.0, NAN, 1.0);
+    EXPECT_EQ(convert_error(s), "mesh.normals[1]: (0, nan, 1) is not a direction (zero length or not finite)");
+}
+
+// ------------------------------------------------------------ strips, fans, empty meshes
+
+TEST_F(BadInput, StripAndFanRenderTheSamePixelsAsTriangles) {
+    // The unit square as a 4-index strip, as a 4-index fan and as 2 triangles.
+    auto square = [&](const std::vector<uint16_t>& idx, int mode, const std::string& name) {
+        Gltf g;
+        const int pos = g.vec3({-20, -20, 0, 20, -20, 0, -20, 20, 0, 20, 20, 0});
+        g.mesh(json::array({primitive(pos, g.indices<uint16_t>(idx, kUShort), mode)}));
+        g.node({{"name", "sq"}, {"mesh", 0}});
+        g.node({{"name", "cam"}, {"camera", 0}, {"translation", {0, 0, 32}}});
+        g.doc["scenes"][0]["nodes"] = {0, 1};
+        g.doc["cameras"] = json::array({json{{"type", "perspective"}, {"perspective", {{"yfov", M_PI / 2}, {"znear", 1}}}}});
+        Scene s = qr::host::load_gltf_scene(g.write(file(name)));
+        return render(s);
+    };
+    const auto tris = square({0, 1, 3, 0, 3, 2}, 4, "t.gltf");
+    const auto strip = square({0, 1, 2, 3}, 5, "s.gltf");  // (0,1,2), (1,3,2)
+    const auto fan = square({0, 1, 3, 2}, 6, "f.gltf");    // (1,3,0), (3,2,0)
+    EXPECT_EQ(covered(tris), 40 * 40);  // 40 x 40 units = 40 x 40 pixels
+    EXPECT_EQ(strip.covered, tris.covered);
+    EXPECT_EQ(fan.covered, tris.covered);
+}
+
+TEST_F(BadInput, StripWithTwoIndices) {
+    Gltf g = triangle_scene();
+    g.doc["meshes"][0]["primitives"][0]["mode"] = 5;
+    g.doc["accessors"][1]["count"] = 2;
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(load_error(path),
+              path + ": meshes[0].primitives[0]: a triangle strip or fan needs at least 3 indices, it has 2");
+}
+
+TEST_F(BadInput, StripWithRepeatedIndicesDropsTheDegenerateTriangles) {
+    // A strip joined by repeated indices (a common restart trick): 0 1 2 2 3 3 4 5 6.
+    Gltf g;
+    const int pos = g.vec3({0, 0, 0, 1, 0, 0, 0, 1, 0, 5, 0, 0, 6, 0, 0, 5, 1, 0, 6, 1, 0});
+    g.mesh(json::array({primitive(pos, g.indices<uint16_t>({0, 1, 2, 2, 3, 3, 4, 5, 6}, kUShort), 5)}));
+    g.node({{"name", "strips"}, {"mesh", 0}});
+    const Scene s = qr::host::load_gltf_scene(g.write(file("x.gltf")));
+    // Per the glTF spec, triangle i of a strip is (i, i+1, i+2) for even i, (i, i+2, i+1) for odd i.
+    EXPECT_EQ(s.mesh.indices, (std::vector<uint32_t>{0, 1, 2, 3, 5, 4, 4, 5, 6}));
+    EXPECT_TRUE(has_notice(s, "meshes[0]: dropped 4 degenerate (zero-area) triangles")) << all_notices(s);
+}
+
+TEST_F(BadInput, MeshWithNoIndices) {
+    Gltf g = triangle_scene();
+    g.doc["accessors"][1]["count"] = 0;
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(load_error(path), path + ": meshes[0]: has no triangles");
+}
+
+TEST_F(BadInput, MeshWithNoPrimitives) {
+    Gltf g = triangle_scene();
+    g.doc["meshes"][0]["primitives"] = json::array();
+    const std::string path = g.write(file("x.gltf"));
+    EXPECT_EQ(load_error(path).rfind(path + ": ", 0), 0u);
+    EXPECT_NE(load_error(path).find("primitives"), std::string::npos) << load_error(path);
+}
+
+TEST(BadConvert, HostSceneWithoutTriangles) {
+    Scene s = qr::test::plane_scene(64);
+    qr::test::add_triangle(s.mesh, {0, 0, 0}, {10, 0, 0}, {0, 10, 0});
+    s.mesh.indices.clear();
+    EXPECT_EQ(convert_error(s), "mesh: no triangles");
+}
+
+// ------------------------------------------------------------ the core's limits
+
+Scene grid_scene(uint32_t vertices) {
+    Scene s = qr::test::plane_scene(64);
+    for (uint32_t i = 0; i < vertices; ++i) {
+        s.mesh.positions.push_back({static_cast<double>(i % 256) / 8 - 16, static_cast<double>(i / 256) / 8 - 16, 0});
+        s.mesh.normals.push_back({0, 0, 1});
+    }
+    s.mesh.indices = {0, 1, 256};
+    return s;
+}
+
+TEST(BadConvert, MoreThan65535VerticesRefusedWithTheLimit) {
+    EXPECT_EQ(convert_error(grid_scene(65536)),
+              "mesh: 65536 vertices: the core's index type (uint16) holds at most 65535");
+    EXPECT_EQ(convert_error(grid_scene(65535)), "(converted without error)");
+}
+
+TEST_F(BadInput, MoreThan65535VerticesFromAFile) {
+    Gltf g;
+    std::vector<float> xyz;
+    for (int i = 0; i < 70000; ++i) xyz.insert(xyz.end(), {float(i % 300), float(i / 300), 0});
+    const int pos = g.vec3(xyz);
+    g.mesh(json::array({primitive(pos, g.indices<uint32_t>({0, 1, 300}, 5125))}));
+    g.node({{"name", "big"}, {"mesh", 0}});
+    const Scene s = qr::host::load_gltf_scene(g.write(file("big.gltf")));
+    EXPECT_EQ(s.mesh.positions.size(), 70000u);
+    EXPECT_EQ(convert_error(s), "mesh: 70000 vertices: the core's index type (uint16) holds at most 65535");
+}
+
+Scene scaled_triangle(double size) {
+    Scene s = qr::test::plane_scene(64);
+    qr::test::add_triangle(s.mesh, {0, 0, 0}, {size, 0, 0}, {0, size, 0});
+    s.nodes[1].translation = {0, 0, 3 * size};  // the camera 3 sizes away
+    s.camera.znear = size;
+    s.nodes[2].translation = {0, 0, 2 * size};  // the light too
+    return s;
+}
+
+TEST(BadConvert, MeshOf1e30UnitsOutsideEveryScale) {
+    EXPECT_EQ(convert_error(scaled_triangle(1e30)),
+              "mesh: extent 1e+30 outside what any fixed-point scale can hold");
+}
+
+TEST(BadConvert, MeshOf1e30UnitsFromAFile) {
+    // The same through the loader: floats hold 1e30, the converter refuses it.
+    fs::path dir = fs::path(::testing::TempDir()) / ("qr_bad_1e30_" + std::to_string(getpid()));
+    fs::create_directories(dir);
+    Gltf g;
+    g.mesh(json::array({primitive(g.vec3({0, 0, 0, 1e30f, 0, 0, 0, 1e30f, 0}))}));
+    g.node({{"name", "huge"}, {"mesh", 0}});
+    const Scene s = qr::host::load_gltf_scene(g.write(dir / "huge.gltf"));
+    fs::remove_all(dir);
+    EXPECT_EQ(convert_error(s),
+              "mesh: extent 1e+30 outside what any fixed-point scale can hold");
+}
+
+TEST(BadConvert, MeshOf1eMinus30UnitsOutsideEveryScale) {
+    EXPECT_EQ(convert_error(scaled_triangle(1e-30)),
+              "mesh: extent 1e-30 outside what any fixed-point scale can hold");
+}
+
+TEST(BadConvert, TinyAndHugeMeshesWithinTheScalesRender) {
+    // The scale follows the mesh: the same pixels at 1e-12, 1 and 1e12 units.
+    const auto unit = render(scaled_triangle(1));
+    EXPECT_GT(covered(unit), 50);
+    for (double size : {1e-12, 1e12}) EXPECT_EQ(render(scaled_triangle(size)).covered, unit.covered) << size;
+}
+
+TEST(BadConvert, NodeNameWithControlCharactersStaysOneLine) {
+    Scene s = scaled_triangle(1);
+    s.nodes[2].name = "lamp\nnext\x1b[31m";
+    s.nodes[2].translation = {0, 1e12, 0};
+    EXPECT_EQ(convert_error(s),
+              "node \"lamp\\x0anext\\x1b[31m\": translation.y: length 1e+12 does not fit the frames' fixed-point range "
+              "(|x| < 8.38861e+06 at this scale)");
+}
+
+TEST(BadConvert, NonFinitePositionInAHostScene) {
+    Scene s = scaled_triangle(1);
+    s.mesh.positions[2].y = NAN;
+    EXPECT_EQ(convert_error(s), "mesh.positions[2]: is not finite");
+}
+
+TEST(BadConvert, LightFarAwayNamesTheLightNode) {
+    Scene s = scaled_triangle(1);
+    s.nodes[2].translation = {0, 1e12, 0};
+    // The mesh is 1 unit: 1 LU = 2^-14 units, frames hold |t| < 2^45 MU = 2^23 units.
+    EXPECT_EQ(convert_error(s),
+              "node \"light\": translation.y: length 1e+12 does not fit the frames' fixed-point range (|x| < 8.38861e+06 at this scale)");
+}
+
+TEST(BadConvert, LightBeyondTheShadersRangeNamesTheLight) {
+    // Within the frames' range but not the shaders' (|light| < 2^29 LU = 2^15 units in the object frame).
+    Scene s = scaled_triangle(1);
+    s.nodes[2].translation = {0, 3e6, 0};
+    EXPECT_EQ(convert_error(s),
+              "light (node \"light\"): position 3e+06 in the object frame exceeds the shaders' range (|x| < 32768 at this scale)");
+}
+
+TEST(BadConvert, CameraFarAwayNamesTheCamera) {
+    Scene s = scaled_triangle(1);
+    s.nodes[1].translation = {0, 0, 1e6};
+    EXPECT_EQ(convert_error(s),
+              "camera (node \"camera\"): distance 1e+06 from the mesh exceeds the camera-space range (255.293 at this scale)");
+}
+
+// ------------------------------------------------------------ defaults, camera inside, several of each
+
+TEST_F(BadInput, NoCameraNoLightRendersTheWholeMeshInFrame) {
+    Gltf g = triangle_scene();
+    const Scene s = qr::host::load_gltf_scene(g.write(file("x.gltf")));
+    EXPECT_TRUE(has_notice(s, "no camera: using a default camera framing the mesh")) << all_notices(s);
+    EXPECT_TRUE(has_notice(s, "no light: using the seed's light at (0,30,0) in the scene frame")) << all_notices(s);
+    const auto f = render(s, 64);
+    EXPECT_GT(covered(f), 500);
+    // Framed with a margin: no covered pixel on the border.
+    for (int i = 0; i < 64; ++i)
+        for (int p : {i, 63 * 64 + i, 64 * i, 64 * i + 63}) EXPECT_EQ(f.covered[p], 0) << "pixel " << p;
+}
+
+// A closed cube of half-size 1 around the origin, faces counter-clockwise seen from outside.
+qr::host::Mesh cube() {
+    qr::host::Mesh m;
+    const glm::dvec3 c[8] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
+                             {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
+    const int quads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
+    for (const auto& q : quads) {
+        const glm::dvec3 n = glm::normalize(glm::cross(c[q[1]] - c[q[0]], c[q[2]] - c[q[0]]));
+        qr::test::add_triangle(m, c[q[0]], c[q[1]], c[q[2]], n);
+        qr::test::add_triangle(m, c[q[0]], c[q[2]], c[q[3]], n);
+    }
+    return m;
+}
+
+TEST(BadConvert, CameraInsideTheMeshSeesOnlyBackFaces) {
+    Scene s = qr::test::plane_scene(64);
+    s.mesh = cube();
+    s.nodes[1].translation = {0.1, 0.2, 0.3};  // inside the cube
+    s.camera.znear = 0.05;
+    const auto c = qr::host::convert_scene(s);
+    for (qr::Shading sh : {qr::Shading::diffuse, qr::Shading::gouraud, qr::Shading::phong}) {
+        const auto f = qr::host::simulate(*c, sh, qr::host::PixelFormat::rgb565, 64, 64);
+        // Every face is seen from behind and culled: the frame stays background.
+        EXPECT_EQ(covered(f), 0);
+        EXPECT_EQ(std::count(f.rgb565.begin(), f.rgb565.end(), 0), 64 * 64);
+        EXPECT_EQ(f.stats.triangles, 12u);
+        EXPECT_GT(f.stats.clipped, 0u);  // the faces around the eye cross the near plane
+        EXPECT_EQ(f.stats.rasterized, 0u);
+    }
+    const auto ref = qr::host::render_reference(s, qr::host::Mode::phong, 64, 64);
+    EXPECT_EQ(std::count(ref.covered.begin(), ref.covered.end(), 1), 0);
+}
+
+TEST(BadConvert, CameraInsideAnInsideOutMeshSeesEveryWall) {
+    Scene s = qr::test::plane_scene(64);
+    s.mesh = cube();
+    for (size_t t = 0; t < s.mesh.indices.size(); t += 3) std::swap(s.mesh.indices[t + 1], s.mesh.indices[t + 2]);
+    for (auto& n : s.mesh.normals) n = -n;
+    s.nodes[1].translation = {0.1, 0.2, 0.3};
+    s.camera.znear = 0.05;
+    const auto f = render(s, 64);
+    EXPECT_EQ(covered(f), 64 * 64);  // a room: walls everywhere
+}
+
+TEST_F(BadInput, SeveralMeshesCamerasAndLightsNoticeWhatIsUsed) {
+    Gltf g = triangle_scene();
+    g.mesh(json::array({primitive(0)}), "second");
+    g.doc["cameras"] = json::array({json{{"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.1}}}},
+                                    json{{"type", "perspective"}, {"perspective", {{"yfov", 0.4}, {"znear", 0.2}}}}});
+    g.light({{"type", "point"}, {"intensity", 1}});
+    g.light({{"type", "point"}, {"intensity", 2}});
+    g.doc["nodes"][0]["children"] = {1, 2, 3, 4, 5, 6};
+    g.node({{"name", "other"}, {"mesh", 1}, {"translation", {3, 0, 0}}});
+    g.node({{"name", "cam_b"}, {"camera", 1}, {"translation", {0, 0, 9}}});
+    g.node({{"name", "cam_a"}, {"camera", 0}, {"translation", {0, 0, 5}}});
+    g.node({{"name", "lamp_b"}, {"translation", {0, 9, 0}}, {"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}});
+    g.node({{"name", "lamp_a"}, {"translation", {0, 5, 0}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+    const Scene s = qr::host::load_gltf_scene(g.write(file("x.gltf")));
+    // The first of each in hierarchy order is used, whatever its index in the arrays.
+    EXPECT_TRUE(
+        has_notice(s, "using meshes[0] \"tri\" of node \"tri\"; 1 other mesh node ignored (the file has 2 meshes)"))
+        << all_notices(s);
+    EXPECT_TRUE(has_notice(s, "using cameras[1] of node \"cam_b\"; 1 other camera node ignored (the file has 2 cameras)"))
+        << all_notices(s);
+    EXPECT_TRUE(has_notice(s,
+                           "using extensions.KHR_lights_punctual.lights[1] of node \"lamp_b\"; 1 other light node "
+                           "ignored (the file has 2 lights)"))
+        << all_notices(s);
+    EXPECT_EQ(s.camera.yfov, 0.4);
+    EXPECT_EQ(s.light.color, glm::dvec3(2.0));
+    EXPECT_EQ(s.nodes[static_cast<size_t>(s.light.node)].name, "lamp_b");
+    EXPECT_GT(covered(render(s)), 0);
+}
+
+}  // namespace

@@ -1,0 +1,260 @@
+// The qraster command line on bad input (issue 6): unknown options, sizes out
+// of range, outputs that cannot be written, broken scene files. Each failure
+// is one line on stderr naming the problem (and the file), a non-zero exit
+// and no output file; an existing output stays byte for byte what it was.
+// Runs the built binary (QR_CLI_PATH).
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "image.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_all(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void write_all(const fs::path& p, const std::string& bytes) { std::ofstream(p, std::ios::binary) << bytes; }
+
+std::string quote(const std::string& s) {
+    std::string out = "'";
+    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+}
+
+struct CliRun {
+    int exit_code = -1;
+    std::string out, err;
+};
+
+// A triangle facing a camera, embedded buffer: renders in a few milliseconds.
+const char* kTriangleGltf =
+    R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,1]}],)"
+    R"("nodes":[{"name":"tri","mesh":0},{"name":"cam","camera":0,"translation":[0,0,3]}],)"
+    R"("cameras":[{"type":"perspective","perspective":{"yfov":0.8,"znear":0.1}}],)"
+    R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+    R"("accessors":[{"bufferView":0,"componentType":5126,"type":"VEC3","count":3}],)"
+    R"("bufferViews":[{"buffer":0,"byteLength":36}],)"
+    // (-1,-1,0) (1,-1,0) (0,1,0) as little-endian floats
+    R"("buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,)"
+    R"(AACAvwAAgL8AAAAAAACAPwAAgL8AAAAAAAAAAAAAgD8AAAAA"}]})";
+
+class Cli : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir = fs::path(::testing::TempDir()) /
+              ("qr_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+               std::to_string(getpid()));
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        scene = (dir / "tri.gltf").string();
+        write_all(scene, kTriangleGltf);
+    }
+    void TearDown() override { fs::remove_all(dir); }
+
+    CliRun run(const std::vector<std::string>& args) const {
+        std::string cmd = quote(QR_CLI_PATH);
+        for (const auto& a : args) cmd += " " + quote(a);
+        const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+        cmd += " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
+        const int status = std::system(cmd.c_str());
+        CliRun r;
+        r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        r.out = read_all(out);
+        r.err = read_all(err);
+        fs::remove(out);
+        fs::remove(err);
+        return r;
+    }
+    std::string path(const std::string& name) const { return (dir / name).string(); }
+
+    // Nothing but the scene files in the test folder: no output, no ".tmp".
+    void expect_no_outputs(const std::vector<std::string>& keep) const {
+        for (const auto& e : fs::directory_iterator(dir)) {
+            const std::string name = e.path().filename().string();
+            EXPECT_NE(std::find(keep.begin(), keep.end(), name), keep.end()) << "left behind: " << name;
+        }
+    }
+
+    fs::path dir;
+    std::string scene;
+};
+
+// The one stderr line, exit code and no output of a failing run.
+void expect_failure(const CliRun& r, int code, const std::string& line) {
+    EXPECT_EQ(r.exit_code, code);
+    EXPECT_EQ(r.err, line + "\n");
+    EXPECT_EQ(r.out, "");
+}
+
+TEST_F(Cli, RendersThePngAndRawItIsAskedFor) {
+    const CliRun r = run({"render", scene, "--out", path("a.png"), "--raw", path("a.raw"), "--size", "32x24"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out, path("a.png") + ": phong 32x24, 1 triangles drawn, 162 px shaded\n");
+    // No light in the file: one notice line per default, none an error.
+    EXPECT_EQ(r.err, "qraster: " + scene + ": notice: meshes[0]: 1 primitive without NORMAL: computed smooth area-weighted normals\n"
+                     "qraster: " + scene + ": notice: meshes[0].primitives[0] has no material: glTF's default (white), the seed's Phong coefficients\n"
+                     "qraster: " + scene + ": notice: no light: using the seed's light at (0,30,0) in the scene frame\n");
+    int w = 0, h = 0;
+    std::vector<uint8_t> rgb;
+    ASSERT_TRUE(qr::host::read_png(path("a.png"), &w, &h, rgb));
+    EXPECT_EQ(w, 32);
+    EXPECT_EQ(h, 24);
+    EXPECT_EQ(fs::file_size(path("a.raw")), 32u * 24u * 2u);
+    expect_no_outputs({"tri.gltf", "a.png", "a.raw"});
+}
+
+TEST_F(Cli, UnknownOption) {
+    expect_failure(run({"render", scene, "--out", path("a.png"), "--bogus"}), 2,
+                   "qraster: unknown option '--bogus' (try: qraster help)");
+    expect_no_outputs({"tri.gltf"});
+}
+
+TEST_F(Cli, UnknownCommand) {
+    expect_failure(run({"rendr", scene}), 2, "qraster: unknown command 'rendr' (try: qraster help)");
+}
+
+TEST_F(Cli, OptionWithoutItsValue) {
+    expect_failure(run({"render", scene, "--out"}), 2, "qraster: --out: missing value");
+    expect_no_outputs({"tri.gltf"});
+}
+
+TEST_F(Cli, SizeZero) {
+    expect_failure(run({"render", scene, "--out", path("a.png"), "--size", "0x0"}), 2,
+                   "qraster: --size: 0x0 outside 1x1 .. 2048x2048");
+    expect_no_outputs({"tri.gltf"});
+}
+
+TEST_F(Cli, SizeHuge) {
+    expect_failure(run({"render", scene, "--out", path("a.png"), "--size", "100000x100000"}), 2,
+                   "qraster: --size: 100000x100000 outside 1x1 .. 2048x2048");
+    expect_no_outputs({"tri.gltf"});
+}
+
+TEST_F(Cli, SizeNotWxH) {
+    expect_failure(run({"render", scene, "--out", path("a.png"), "--size", "64x64x"}), 2,
+                   "qraster: --size: expected WxH, got '64x64x'");
+}
+
+TEST_F(Cli, OutputInProc) {
+    // /proc takes no new files, even from root (for whom access(W_OK) says yes).
+    expect_failure(run({"render", scene, "--out", "/proc/qr_cli_test.png"}), 1,
+                   "qraster: /proc/qr_cli_test.png: cannot write there (No such file or directory)");
+    EXPECT_FALSE(fs::exists("/proc/qr_cli_test.png"));
+}
+
+TEST_F(Cli, OutputInAFolderThatDoesNotExist) {
+    const std::string out = path("none/a.png");
+    expect_failure(run({"render", scene, "--out", out}), 1,
+                   "qraster: " + out + ": cannot write there (No such file or directory)");
+    expect_no_outputs({"tri.gltf"});
+}
+
+TEST_F(Cli, OutputIsAFolder) {
+    fs::create_directory(path("a.png"));
+    expect_failure(run({"render", scene, "--out", path("a.png")}), 1,
+                   "qraster: " + path("a.png") + ": cannot write there (it is a folder)");
+    expect_no_outputs({"tri.gltf", "a.png"});
+}
+
+TEST_F(Cli, RawDumpThatCannotBeWrittenStopsBeforeThePng) {
+    const std::string raw = path("none/a.raw");
+    expect_failure(run({"render", scene, "--out", path("a.png"), "--raw", raw}), 1,
+                   "qraster: " + raw + ": cannot write there (No such file or directory)");
+    expect_no_outputs({"tri.gltf"});
+}
+
+TEST_F(Cli, HeatmapThatCannotBeWritten) {
+    expect_failure(run({"compare", scene, "--heatmap", "/proc/qr_cli_heat.png"}), 1,
+                   "qraster: /proc/qr_cli_heat.png: cannot write there (No such file or directory)");
+}
+
+TEST_F(Cli, MissingSceneFile) {
+    const std::string missing = path("none.gltf");
+    expect_failure(run({"render", missing, "--out", path("a.png")}), 1, "qraster: " + missing + ": file: no such file");
+    expect_no_outputs({"tri.gltf"});
+}
+
+TEST_F(Cli, BrokenSceneFile) {
+    std::string text = kTriangleGltf;
+    text.replace(text.find("\"count\":3"), 9, "\"count\":4");  // the accessor overruns its view
+    write_all(path("bad.gltf"), text);
+    expect_failure(run({"render", path("bad.gltf"), "--out", path("a.png")}), 1,
+                   "qraster: " + path("bad.gltf") +
+                       ": accessors[0]: 4 elements of 12 bytes, stride 12, from byteOffset 0 overrun bufferViews[0] "
+                       "(36 bytes)");
+    expect_no_outputs({"tri.gltf", "bad.gltf"});
+}
+
+TEST_F(Cli, TruncatedSceneFile) {
+    const std::string text = kTriangleGltf;
+    write_all(path("cut.gltf"), text.substr(0, 100));
+    const CliRun r = run({"render", path("cut.gltf"), "--out", path("a.png")});
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err.rfind("qraster: " + path("cut.gltf") + ": JSON: [json.exception.parse_error.101] parse error", 0), 0u)
+        << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "not one line: " << r.err;
+    expect_no_outputs({"tri.gltf", "cut.gltf"});
+}
+
+TEST_F(Cli, SceneTheCoreCannotHoldIsOneLineWithoutTheNotices) {
+    // 1e30 units: loads (with notices: no normals, material or light) but no
+    // fixed-point scale holds it. Only the error is printed.
+    std::string text = kTriangleGltf;
+    text.replace(text.find("AACAvwAAgL8AAAAAAACAPwAAgL8AAAAAAAAAAAAAgD8AAAAA"), 48,
+                 "yvJJ8crySfEAAAAAyvJJccrySfEAAAAAAAAAAMrySXEAAAAA");  // the same triangle times 1e30
+    write_all(path("huge.gltf"), text);
+    expect_failure(run({"render", path("huge.gltf"), "--out", path("a.png")}), 1,
+                   "qraster: " + path("huge.gltf") + ": mesh: extent 1e+30 outside what any fixed-point scale can hold");
+    expect_no_outputs({"tri.gltf", "huge.gltf"});
+}
+
+TEST_F(Cli, DefaultCommandWithABrokenSceneCreatesNoFolder) {
+    const std::string missing = path("none.gltf");
+    expect_failure(run({"--scene", missing, "--out-dir", path("out")}), 1, "qraster: " + missing + ": file: no such file");
+    EXPECT_FALSE(fs::exists(path("out")));
+}
+
+TEST_F(Cli, ExistingOutputsUntouchedByFailingRuns) {
+    const std::string png = path("good.png"), raw = path("good.raw");
+    ASSERT_EQ(run({"render", scene, "--out", png, "--raw", raw, "--size", "16x16"}).exit_code, 0);
+    const std::string png_bytes = read_all(png), raw_bytes = read_all(raw);
+    ASSERT_GT(png_bytes.size(), 0u);
+    ASSERT_EQ(raw_bytes.size(), 16u * 16u * 2u);
+    write_all(path("bad.gltf"), "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [");
+    // Each at another size, so an output it wrote would differ.
+    const std::vector<std::vector<std::string>> failing = {
+        {"render", path("bad.gltf"), "--out", png, "--raw", raw, "--size", "20x20"},           // broken scene
+        {"render", path("none.gltf"), "--out", png, "--raw", raw, "--size", "20x20"},          // missing scene
+        {"render", scene, "--out", png, "--raw", raw, "--size", "0x0"},                        // bad size
+        {"render", scene, "--out", png, "--raw", raw, "--size", "20x20", "--bogus"},           // bad option
+        {"render", scene, "--out", png, "--raw", "/proc/qr_cli_test.raw", "--size", "20x20"},  // raw cannot be written
+        {"render", scene, "--out", "/proc/qr_cli_test.png", "--raw", raw, "--size", "20x20"},  // PNG cannot be written
+        {"render", scene, "--out", png, "--gray-raw", path("none/g.raw"), "--size", "20x20"},  // gray dump cannot be written
+        {"compare", path("bad.gltf"), "--heatmap", png, "--size", "20x20"},                    // broken scene, heat map
+    };
+    for (const auto& args : failing) {
+        const CliRun r = run(args);
+        EXPECT_NE(r.exit_code, 0) << args[1];
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_EQ(read_all(png), png_bytes) << "PNG changed by: " << args[1] << " " << args.back();
+        EXPECT_EQ(read_all(raw), raw_bytes) << "raw changed by: " << args[1] << " " << args.back();
+    }
+    expect_no_outputs({"tri.gltf", "bad.gltf", "good.png", "good.raw"});
+}
+
+}  // namespace

@@ -1,0 +1,50 @@
+// The fuzz harnesses of tests/fuzz replayed over their seed corpora and the
+// inputs that once crashed them (tests/data/fuzz/<target>/), in the ordinary
+// builds: the sanitize preset runs them under ASan + UBSan like the fuzzer.
+// A harness aborts on any finding, which fails (crashes) the test.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+int fuzz_scene_one(const uint8_t* data, size_t size);
+int fuzz_raster_one(const uint8_t* data, size_t size);
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> inputs(const std::string& folder) {
+    std::vector<fs::path> out;
+    const fs::path dir = fs::path(QR_SOURCE_DIR) / folder;
+    if (!fs::is_directory(dir)) return out;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.is_regular_file()) out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+size_t replay(const std::string& folder, int (*one)(const uint8_t*, size_t)) {
+    const std::vector<fs::path> files = inputs(folder);
+    for (const fs::path& p : files) {
+        SCOPED_TRACE(p.string());
+        std::ifstream in(p, std::ios::binary);
+        const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        EXPECT_EQ(one(bytes.data(), bytes.size()), 0);
+    }
+    return files.size();
+}
+
+TEST(FuzzRegress, SceneSeedCorpus) { EXPECT_GE(replay("tests/fuzz/corpus/fuzz_scene", fuzz_scene_one), 10u); }
+TEST(FuzzRegress, SceneFindings) { replay("tests/data/fuzz/fuzz_scene", fuzz_scene_one); }
+TEST(FuzzRegress, RasterSeedCorpus) { EXPECT_GE(replay("tests/fuzz/corpus/fuzz_raster", fuzz_raster_one), 10u); }
+// clip_distance_overflow: a core bug (firmware/src/clip.cpp distance() overflows
+// int64 for a narrow field of view); fails under the sanitize preset until fixed.
+TEST(FuzzRegress, RasterFindings) { EXPECT_GE(replay("tests/data/fuzz/fuzz_raster", fuzz_raster_one), 1u); }
+
+}  // namespace

@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# tools/bench_mcu.sh — instruction counts of the firmware on QEMU's mps2-an385,
+# built for Cortex-M3 and for Cortex-M0, per frame and per covered pixel, for
+# each mode (default scene, pose 0, 240x240 RGB565), split into the vertex
+# stage, triangle setup and per-pixel work, against the goals:
+#   gouraud <= 1.2 M instructions/frame on M3, phong <= 3.0 M on M3,
+#   M0 within 1.5x of M3 (every mode).
+#
+# Usage: bash tools/bench_mcu.sh     (configures and builds the host, mps2-m3
+#        and mps2-m0 presets where needed; prints the table on stdout)
+#
+# Counting: QEMU runs with -icount shift=0, one instruction per virtual ns;
+# SysTick on the 25 MHz system clock then ticks every 40 instructions (the
+# firmware measures this ratio on a loop of known length and the script checks
+# it). Frame totals come from the firmware built without profiling marks
+# (qraster_mps2_noprof.elf); the split comes from the profiled build
+# (qraster_mps2.elf), whose marks add the overhead shown in the last column.
+# QEMU's Cortex-M3 executes the M0 build unchanged (ARMv6-M is a subset of
+# ARMv7-M): the M0 figures count the instructions of the ARMv6-M code, not
+# Cortex-M0 cycles.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root="$PWD"
+
+log() { printf 'bench_mcu: %s\n' "$*" >&2; }
+die() { log "ERROR: $*"; exit 1; }
+command -v qemu-system-arm >/dev/null || die "qemu-system-arm not found (bash tools/setup.sh)"
+
+if [ ! -x build/host/tools/scene_to_c ] || [ ! -x build/host/host/qraster ]; then
+  log "building the host preset (scene_to_c, qraster)"
+  cmake --preset host >/dev/null
+  cmake --build --preset host --target scene_to_c qraster >/dev/null
+fi
+for preset in mps2-m3 mps2-m0; do
+  [ -f "build/$preset/CMakeCache.txt" ] || { log "configuring $preset"; cmake --preset "$preset" >/dev/null; }
+  log "building $preset"
+  cmake --build --preset "$preset" >/dev/null
+done
+
+work="$(mktemp -d --tmpdir qraster-bench.XXXXXX)"
+trap 'rm -rf "$work"' EXIT
+run() {  # run PRESET ELF-NAME -> report path
+  local dir="$work/$1-$2"
+  mkdir -p "$dir"
+  (cd "$dir" && timeout 120 qemu-system-arm -M mps2-an385 -nographic -monitor none \
+     -semihosting-config enable=on,target=native -icount shift=0 \
+     -kernel "$root/build/$1/firmware/boards/$2.elf") >"$dir/qemu.log" 2>&1 ||
+    die "$1 $2: QEMU/firmware failed (status $?): $(tail -n 3 "$dir/qemu.log")"
+  grep -q 'instructions_per_tick=40.000' "$dir/report.txt" ||
+    die "$1 $2: calibration is not 40 instructions per tick: $(grep calibration "$dir/report.txt")"
+  echo "$dir/report.txt"
+}
+for preset in mps2-m3 mps2-m0; do
+  for elf in qraster_mps2 qraster_mps2_noprof; do
+    log "running $preset $elf under QEMU"
+    run "$preset" "$elf" >/dev/null
+  done
+done
+
+# key=value fields of the pose-0 frame line of a mode.
+field() {  # field REPORT MODE KEY
+  awk -v mode="$2" -v key="$3" '$1 == "frame" && $0 ~ (" mode=" mode " ") && $0 ~ / pose=0 / {
+      for (i = 2; i <= NF; ++i) { split($i, kv, "="); if (kv[1] == key) { print kv[2]; exit } } }' "$1"
+}
+
+# One row per target and mode: cpu mode instr(noprof) instr(profiled) covered vertex setup pixel other.
+rows="$work/rows"
+for preset in mps2-m3 mps2-m0; do
+  cpu="${preset#mps2-}"
+  prof="$work/$preset-qraster_mps2/report.txt" plain="$work/$preset-qraster_mps2_noprof/report.txt"
+  for mode in diffuse gouraud phong; do
+    echo "${cpu^^} $mode $(field "$plain" "$mode" instructions) $(field "$prof" "$mode" instructions)" \
+         "$(field "$plain" "$mode" covered) $(field "$prof" "$mode" vertex) $(field "$prof" "$mode" setup)" \
+         "$(field "$prof" "$mode" pixel) $(field "$prof" "$mode" other)"
+  done
+done >"$rows"
+
+awk -v rotate="$(field "$work/mps2-m3-qraster_mps2/report.txt" phong rotate)" '
+function M(x) { return sprintf("%.3f M", x / 1e6) }
+{ cpu[NR] = $1; mode[NR] = $2; n[NR] = $3; p[NR] = $4; px[NR] = $5; v[NR] = $6; s[NR] = $7; x[NR] = $8; o[NR] = $9
+  if ($1 == "M3") m3[$2] = $3 }
+END {
+  printf "qraster firmware on QEMU mps2-an385: 240x240 RGB565, default scene (assets/bunny.gltf), pose 0 (rotate %s)\n", rotate
+  printf "instructions, counted with QEMU -icount shift=0 (SysTick at 25 MHz = 40 instructions per tick, calibrated)\n\n"
+  printf "per frame         %12s | %11s %11s %11s %9s | %6s | %s\n", "total", "vertex", "setup", "pixel", "other", "marks", "goal"
+  line = sprintf("%110s", ""); gsub(/ /, "-", line); print line
+  for (i = 1; i <= NR; ++i) {
+    if (cpu[i] == "M3" && mode[i] == "gouraud") { r = n[i] / 1.2e6; goal = sprintf("<= 1.2 M on M3: %.2fx the goal, %s", r, r <= 1 ? "met" : "NOT met") }
+    else if (cpu[i] == "M3" && mode[i] == "phong") { r = n[i] / 3.0e6; goal = sprintf("<= 3.0 M on M3: %.2fx the goal, %s", r, r <= 1 ? "met" : "NOT met") }
+    else if (cpu[i] == "M0") { r = n[i] / m3[mode[i]]; goal = sprintf("M0 <= 1.5x M3: %.2fx M3, %s", r, r <= 1.5 ? "met" : "NOT met") }
+    else goal = "(no goal)"
+    if (goal ~ /NOT met/) missed++
+    printf "%-3s %-13s %12s | %11s %11s %11s %9s | %5.1f%% | %s\n", cpu[i], mode[i], M(n[i]), M(v[i]), M(s[i]), M(x[i]), M(o[i]),
+           100 * (p[i] - n[i]) / n[i], goal
+  }
+  printf "\nper covered pixel %12s | %11s %11s %11s | %s\n", "total", "vertex", "setup", "pixel", "covered pixels"
+  print line
+  for (i = 1; i <= NR; ++i)
+    printf "%-3s %-13s %12.0f | %11.0f %11.0f %11.0f | %d\n", cpu[i], mode[i], n[i] / px[i], v[i] / px[i], s[i] / px[i], x[i] / px[i], px[i]
+  printf "\ntotal: the build without profiling marks; vertex/setup/pixel/other: the profiled build, by the core'"'"'s\n"
+  printf "QR_PROFILE stages (other = per-frame uniforms and cache reset); marks: what the marks add to the frame.\n"
+  printf "%s\n", missed ? missed " goal(s) not met." : "All goals met."
+}' "$rows"

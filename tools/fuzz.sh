@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Builds the fuzz preset (clang, libFuzzer, ASan + UBSan) and runs every fuzz
+# target of tests/fuzz for a bounded time each, starting from its seed corpus
+# (tests/fuzz/corpus/<target>/, read only: new inputs go to a scratch folder).
+# Fails on any crash, sanitizer report or timeout; prints the executions per target.
+# Usage: bash tools/fuzz.sh [seconds per target, default 60]
+# Crash inputs are kept in build/fuzz/findings/<target>/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+seconds="${1:-60}"
+if ! [[ "$seconds" =~ ^[0-9]+$ ]] || [ "$seconds" -lt 1 ]; then
+  echo "fuzz.sh: seconds must be a positive integer, got '$seconds'" >&2
+  exit 2
+fi
+
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz
+
+# Stack traces for UBSan reports too; every report is fatal (-fno-sanitize-recover).
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+export ASAN_OPTIONS="detect_leaks=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+# fuzz_scene's scratch folders (left behind only by a crash) stay in the build tree.
+export TMPDIR="$PWD/build/fuzz/tmp"
+mkdir -p "$TMPDIR"
+status=0
+for target in fuzz_scene fuzz_raster; do
+  exe="build/fuzz/tests/fuzz/$target"
+  seeds="tests/fuzz/corpus/$target"
+  work="build/fuzz/corpus/$target"     # grows across runs; never committed
+  findings="build/fuzz/findings/$target"
+  log="build/fuzz/$target.log"
+  mkdir -p "$work" "$findings"
+  echo "== $target: ${seconds} s"
+  set +e
+  # -timeout: one input taking this long is a finding too (a hang).
+  "$exe" -max_total_time="$seconds" -timeout=25 -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1 \
+    -artifact_prefix="$findings/" "$work" "$seeds" >"$log" 2>&1
+  rc=$?
+  set -e
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  echo "$target: ${execs:-?} executions, exit $rc (log $log)"
+  if [ "$rc" -ne 0 ]; then
+    echo "$target: FAILED; the input is in $findings/:" >&2
+    grep -E "ERROR|BUG|runtime error|Test unit written" "$log" | head -20 >&2 || true
+    status=1
+  fi
+done
+exit "$status"

@@ -1,0 +1,619 @@
+#!/usr/bin/env python3
+"""The speed-against-error sweep: builds every configuration of POINTS in its
+own directory (build/sweep/<name>, QR_EXTRA_DEFINES), measures it with
+qraster_sweep_point, and writes docs/report.md and docs/report_<mode>.png.
+Every figure in the report comes from this run. Run through tools/report.sh.
+
+Phases: build every point; errors (one run per point, deterministic);
+timing (--rounds rounds over all points in turn, so a busy spell of the
+machine spreads over every point; each point's figure is the median of its
+rounds); Google Benchmark and the per-stage split of the default build;
+tools/bench_mcu.sh if present; the report.
+"""
+import argparse
+import datetime
+import json
+import os
+import platform
+import shutil
+import subprocess
+import sys
+import time
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+MODES = ["diffuse", "gouraud", "phong"]
+
+# name, group, defines, what the point changes (words only: figures come from the run).
+POINTS = [
+    ("default", "default", {}, "the shipped configuration (config.h defaults)"),
+    ("pow-nearest", "pow method", {"QR_POW_METHOD": 1},
+     "pow table by 1 - x, nearest entry instead of interpolation (the generator refines the step until the bound holds)"),
+    ("pow-squaring", "pow method", {"QR_POW_METHOD": 2}, "x^s by repeated squaring in Q30, no table"),
+    ("pow-by-x", "pow method", {"QR_POW_METHOD": 3},
+     "pow table indexed by x, uniform over [0, 1], interpolated; no cut-off where x^s falls below a quarter level"),
+    ("pow-err-0.1", "pow table bound", {"QR_POW_TABLE_ERROR_MILLI": 100}, "pow table error bound 0.1 level (finer step)"),
+    ("pow-err-2", "pow table bound", {"QR_POW_TABLE_ERROR_MILLI": 2000}, "pow table error bound 2 levels (coarser step)"),
+    ("pow-err-8", "pow table bound", {"QR_POW_TABLE_ERROR_MILLI": 8000}, "pow table error bound 8 levels (coarser step)"),
+    ("rsqrt-bits4", "rsqrt table", {"QR_RSQRT_TABLE_BITS": 4}, "rsqrt seed table of 12 entries"),
+    ("rsqrt-bits6", "rsqrt table", {"QR_RSQRT_TABLE_BITS": 6}, "rsqrt seed table of 48 entries"),
+    ("rsqrt-bits10", "rsqrt table", {"QR_RSQRT_TABLE_BITS": 10}, "rsqrt seed table of 768 entries"),
+    ("rsqrt-newton0", "rsqrt Newton", {"QR_RSQRT_NEWTON": 0}, "no Newton step: the seed table alone"),
+    ("rsqrt-newton1", "rsqrt Newton", {"QR_RSQRT_NEWTON": 1}, "one Newton step"),
+    ("rsqrt-newton3", "rsqrt Newton", {"QR_RSQRT_NEWTON": 3}, "three Newton steps"),
+    ("rsqrt-bits10-newton1", "rsqrt Newton", {"QR_RSQRT_TABLE_BITS": 10, "QR_RSQRT_NEWTON": 1},
+     "768-entry seed table and one Newton step"),
+    ("rsqrt-32bit", "rsqrt products", {"QR_RSQRT_32BIT": 1}, "Newton steps with 32x32->32 products only (about 14 bits)"),
+    ("unit14", "unit format", {"QR_UNIT_FRAC": 14}, "unit vectors Q1.14: dot products in 32 bits"),
+    ("unit20", "unit format", {"QR_UNIT_FRAC": 20}, "unit vectors Q.20"),
+    ("unit24", "unit format", {"QR_UNIT_FRAC": 24}, "unit vectors Q.24"),
+    ("subpixel4", "sub-pixel", {"QR_SUBPIXEL_BITS": 4}, "screen coordinates snapped to 1/16 pixel (the reference snaps alike)"),
+    ("subpixel6", "sub-pixel", {"QR_SUBPIXEL_BITS": 6}, "screen coordinates snapped to 1/64 pixel (the reference snaps alike)"),
+    ("depth24", "depth", {"QR_DEPTH_BITS": 24}, "24-bit depth buffer (uint32 per pixel)"),
+    ("lean32", "combination", {"QR_UNIT_FRAC": 14, "QR_RSQRT_32BIT": 1, "QR_RSQRT_NEWTON": 1},
+     "unit14 + rsqrt-32bit with one Newton step: 32-bit dot products and rsqrt steps (the normalisation's "
+     "scaling and the colour products stay 64-bit)"),
+]
+
+
+def log(msg):
+    print(msg, flush=True)
+
+
+def defines_str(d):
+    return ";".join(f"{k}={v}" for k, v in d.items())
+
+
+def run(cmd, logf, cwd=ROOT, timeout=None):
+    with open(logf, "a") as f:
+        f.write("$ " + " ".join(cmd) + "\n")
+        f.flush()
+        return subprocess.run(cmd, cwd=cwd, stdout=f, stderr=subprocess.STDOUT, timeout=timeout).returncode
+
+
+def tail(path, n=15):
+    try:
+        with open(path) as f:
+            return "".join(f.readlines()[-n:])
+    except OSError:
+        return ""
+
+
+def cached_defines(build_dir):
+    try:
+        with open(os.path.join(build_dir, "CMakeCache.txt")) as f:
+            cache = f.read().splitlines()
+    except OSError:
+        return None
+    vals = {}
+    for line in cache:
+        for key in ("QR_EXTRA_DEFINES", "CMAKE_BUILD_TYPE"):
+            if line.startswith(key + ":"):
+                vals[key] = line.split("=", 1)[1]
+    return vals
+
+
+def build_point(name, defines, args, targets, logs):
+    d = os.path.join(args.build_root, name)
+    logf = os.path.join(logs, name + ".log")
+    open(logf, "w").close()
+    want = {"QR_EXTRA_DEFINES": defines_str(defines), "CMAKE_BUILD_TYPE": "Release"}
+    if cached_defines(d) != want:
+        rc = run(["cmake", "-S", ROOT, "-B", d, "-DCMAKE_BUILD_TYPE=Release",
+                  "-DQR_EXTRA_DEFINES=" + defines_str(defines)], logf)
+        if rc != 0:
+            return False, logf
+    rc = run(["cmake", "--build", d, "-j", str(args.jobs), "--target"] + targets, logf)
+    return rc == 0, logf
+
+
+def sweep_point(name, args, extra):
+    exe = os.path.join(args.build_root, name, "tools", "qraster_sweep_point")
+    out = subprocess.run([exe, "--name", name] + extra, cwd=ROOT, capture_output=True, text=True)
+    if out.returncode != 0:
+        raise RuntimeError(f"{exe}: exit {out.returncode}: {out.stderr.strip()}")
+    rows = [json.loads(line) for line in out.stdout.splitlines() if line.strip()]
+    return {r["mode"]: r for r in rows}
+
+
+def median(v):
+    s = sorted(v)
+    n = len(s)
+    return s[n // 2] if n % 2 else 0.5 * (s[n // 2 - 1] + s[n // 2])
+
+
+def git(*a):
+    try:
+        return subprocess.run(["git"] + list(a), cwd=ROOT, capture_output=True, text=True).stdout.strip()
+    except OSError:
+        return ""
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def loadavg():
+    try:
+        return os.getloadavg()
+    except OSError:
+        return (float("nan"),) * 3
+
+
+# ---------------------------------------------------------------- Pareto front
+
+def front(points, tol_of):
+    """points: name -> (time, error). a dominates b if a is no slower (times
+    within the noise tolerance count as equal) and no less accurate, and
+    strictly better in one of the two (time beyond the tolerance)."""
+    def dominates(a, b):
+        ta, ea = points[a]
+        tb, eb = points[b]
+        tol = max(tol_of(a), tol_of(b))
+        faster = ta < tb * (1 - tol)
+        no_slower = ta <= tb * (1 + tol)
+        return no_slower and ea <= eb and (faster or ea < eb)
+    dominated_by = {b: [a for a in points if a != b and dominates(a, b)] for b in points}
+    return dominated_by
+
+
+# ---------------------------------------------------------------- formatting
+
+def fmt_ns(v):
+    return "%.0f" % v if v >= 100 else "%.1f" % v
+
+
+def fmt_err(v):
+    return "%.4f" % v if v < 0.1 else "%.3f" % v
+
+
+def pct(v):
+    return "%.2f%%" % (100.0 * v) if v < 0.1 else "%.1f%%" % (100.0 * v)
+
+
+def gnuplot_terminal():
+    if shutil.which("gnuplot") is None:
+        return None
+    for term in ("pngcairo", "png"):
+        r = subprocess.run(["gnuplot", "-e", f"set terminal {term}"], capture_output=True)
+        if r.returncode == 0 and not r.stderr.strip():
+            return term
+    return None
+
+
+def plot(mode, rows, fronts, default, out_png, work, term):
+    os.makedirs(work, exist_ok=True)
+    dat = os.path.join(work, f"{mode}_points.dat")
+    fr = os.path.join(work, f"{mode}_front.dat")
+    de = os.path.join(work, f"{mode}_default.dat")
+    floor = 1e-5  # log scale: a mean error of exactly 0 is drawn at the floor
+    with open(dat, "w") as f:
+        for name, r in rows.items():
+            f.write(f"\"{name}\" {r['ns_px']:.4f} {max(r['mean_abs'], floor):.6g} {r['ns_px_min']:.4f} {r['ns_px_max']:.4f}\n")
+    with open(fr, "w") as f:
+        for name in sorted(fronts, key=lambda n: (rows[n]["ns_px"], rows[n]["mean_abs"])):
+            f.write(f"\"{name}\" {rows[name]['ns_px']:.4f} {max(rows[name]['mean_abs'], floor):.6g}\n")
+    with open(de, "w") as f:
+        r = rows[default]
+        f.write(f"\"{default}\" {r['ns_px']:.4f} {max(r['mean_abs'], floor):.6g}\n")
+    font = "Sans,10" if term == "pngcairo" else "10"
+    script = f"""
+set terminal {term} size 1100,750 font "{font}"
+set output "{out_png}"
+set title "{mode}: host CPU time per covered pixel against mean error (sweep of tools/report.sh)"
+set xlabel "ns per covered pixel (host CPU time, median of rounds; bars: min..max of rounds)"
+set ylabel "mean |error| vs double reference (8-bit levels, log scale)"
+set logscale y
+set grid
+set key top right
+set offsets graph 0.08, graph 0.12, graph 0.08, graph 0.08
+plot "{dat}" using 2:3:4:5 with xerrorbars pt 7 ps 1 lc rgb "#808080" title "configurations", \\
+     "{dat}" using 2:3:1 with labels left offset 0.6,0.5 font "{font}" tc rgb "#404040" notitle, \\
+     "{fr}" using 2:3 with steps lw 2 lc rgb "#1f5fbf" title "Pareto front", \\
+     "{fr}" using 2:3 with points pt 6 ps 2 lw 2 lc rgb "#1f5fbf" notitle, \\
+     "{de}" using 2:3 with points pt 7 ps 2.2 lc rgb "#d62728" title "default"
+"""
+    gp = os.path.join(work, f"{mode}.gp")
+    with open(gp, "w") as f:
+        f.write(script)
+    r = subprocess.run(["gnuplot", gp], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError("gnuplot: " + r.stderr.strip())
+
+
+# ---------------------------------------------------------------- main
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--jobs", type=int, default=2, help="parallel compile jobs per point (default 2)")
+    ap.add_argument("--rounds", type=int, default=3, help="timing rounds over all points (default 3)")
+    ap.add_argument("--reps", type=int, default=11, help="frames per pose and mode in each round (default 11)")
+    ap.add_argument("--only", help="comma-separated point names (default: all; 'default' is always added)")
+    ap.add_argument("--no-mcu", action="store_true", help="skip tools/bench_mcu.sh")
+    ap.add_argument("--mcu-timeout", type=int, default=600, help="seconds for tools/bench_mcu.sh (default 600)")
+    ap.add_argument("--build-root", default=os.path.join(ROOT, "build", "sweep"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "docs", "report.md"))
+    args = ap.parse_args()
+    args.build_root = os.path.abspath(args.build_root)
+    t_start = time.time()
+    started = datetime.datetime.now(datetime.timezone.utc)
+
+    points = POINTS
+    if args.only:
+        want = set(args.only.split(",")) | {"default"}
+        unknown = want - {p[0] for p in POINTS}
+        if unknown:
+            sys.exit("report: unknown point(s): " + ", ".join(sorted(unknown)))
+        points = [p for p in POINTS if p[0] in want]
+    n = len(points)
+    logs = os.path.join(args.build_root, "logs")
+    os.makedirs(logs, exist_ok=True)
+    term = gnuplot_terminal()
+    if term is None:
+        sys.exit("report: gnuplot with a png or pngcairo terminal is needed (Debian: gnuplot-nox)")
+
+    # 1. Build.
+    built, failed = [], {}
+    for i, (name, group, defines, _) in enumerate(points, 1):
+        log(f"[{i}/{n}] building {name} ({defines_str(defines) or 'no extra defines'}) ...")
+        t0 = time.time()
+        targets = ["qraster_sweep_point"] + (["qraster_bench", "qraster_bench_stages"] if name == "default" else [])
+        ok, logf = build_point(name, defines, args, targets, logs)
+        if ok:
+            built.append(name)
+            log(f"[{i}/{n}] built {name} in {time.time() - t0:.0f} s")
+        else:
+            failed[name] = tail(logf)
+            log(f"[{i}/{n}] FAILED to build {name} (log: {logf})")
+    if "default" not in built:
+        sys.exit("report: the default configuration does not build; see " + os.path.join(logs, "default.log"))
+    t_built = time.time()
+
+    # 2. Errors (deterministic: once per point).
+    results = {}
+    for i, name in enumerate(built, 1):
+        log(f"[{i}/{len(built)}] errors of {name} ...")
+        try:
+            results[name] = sweep_point(name, args, ["--no-timing"])
+        except RuntimeError as e:
+            failed[name] = str(e)
+            log(f"[{i}/{len(built)}] FAILED: {e}")
+    measured = [b for b in built if b in results]
+
+    # 3. Timing, in rounds.
+    load_before = loadavg()
+    times = {name: {m: [] for m in MODES} for name in measured}
+    walls = {name: {m: [] for m in MODES} for name in measured}
+    for r in range(1, args.rounds + 1):
+        for i, name in enumerate(measured, 1):
+            log(f"round {r}/{args.rounds}: [{i}/{len(measured)}] timing {name} ...")
+            t = sweep_point(name, args, ["--no-errors", "--reps", str(args.reps)])
+            for m in MODES:
+                times[name][m].append(t[m]["ns_px"])
+                walls[name][m].append(t[m]["ns_px_wall"])
+                results[name][m].setdefault("ns_frame_rounds", []).append(t[m]["ns_frame"])
+                results[name][m].setdefault("ns_frame_wall_rounds", []).append(t[m]["ns_frame_wall"])
+    load_after = loadavg()
+
+    # 4. Google Benchmark and the per-stage split, default build.
+    bench = {}
+    for exe in ("qraster_bench", "qraster_bench_stages"):
+        path = os.path.join(args.build_root, "default", "tools", exe)
+        log(f"running {exe} (default configuration) ...")
+        out = subprocess.run([path, "--benchmark_min_time=0.5", "--benchmark_format=json"], cwd=ROOT,
+                             capture_output=True, text=True)
+        if out.returncode == 0:
+            bench[exe] = json.loads(out.stdout)
+        else:
+            bench[exe] = {"error": out.stderr.strip()[-2000:]}
+
+    # 5. The MCU counts, if another part of the project provides them.
+    mcu = None
+    mcu_script = os.path.join(ROOT, "tools", "bench_mcu.sh")
+    if args.no_mcu:
+        mcu = ("skipped", "skipped (--no-mcu)")
+    elif not os.path.exists(mcu_script):
+        mcu = ("missing", "tools/bench_mcu.sh does not exist in this tree")
+    else:
+        log(f"running tools/bench_mcu.sh (timeout {args.mcu_timeout} s) ...")
+        try:
+            r = subprocess.run(["bash", mcu_script], cwd=ROOT, capture_output=True, text=True, timeout=args.mcu_timeout)
+            if r.returncode == 0:
+                mcu = ("ok", r.stdout.rstrip())
+            else:
+                mcu = ("failed", f"exit {r.returncode}\n" + (r.stdout + r.stderr).rstrip()[-3000:])
+        except subprocess.TimeoutExpired:
+            mcu = ("failed", f"timed out after {args.mcu_timeout} s")
+
+    # 6. Aggregate.
+    rows = {m: {} for m in MODES}
+    for name in measured:
+        for m in MODES:
+            r = results[name][m]
+            tv = times[name][m]
+            e = r["error"]
+            rows[m][name] = {
+                "ns_px": median(tv), "ns_px_min": min(tv), "ns_px_max": max(tv),
+                "spread": (max(tv) - min(tv)) / median(tv),
+                "ns_px_wall": median(walls[name][m]),
+                "ns_frame": median(r["ns_frame_rounds"]), "ns_frame_wall": median(r["ns_frame_wall_rounds"]),
+                "max_abs": e["max_abs"], "mean_abs": e["mean_abs"], "psnr": e["psnr_db"],
+                "over1": e["share_over1"], "exact": e["share_exact"],
+                "only_test": e["only_test"], "only_ref": e["only_ref"], "covered": e["covered_both"],
+                "int_vs_phong": r["int_vs_phong"], "ref_vs_phong": r["ref_vs_phong"],
+                "pow_entries": r["pow_entries"], "pow_bytes": r["pow_bytes"], "pow_table_error": r["pow_table_error"],
+                "hash": r["hash"], "shaded": r["shaded"], "rasterized": r["rasterized"], "poses": r["poses"],
+            }
+    tol_floor = 0.02
+    fronts, dominated = {}, {}
+    for m in MODES:
+        pts = {name: (rows[m][name]["ns_px"], rows[m][name]["mean_abs"]) for name in measured}
+        dom = front(pts, lambda name, m=m: max(tol_floor, rows[m][name]["spread"]))
+        dominated[m] = dom
+        fronts[m] = [name for name in measured if not dom[name]]
+    plots = {}
+    for m in MODES:
+        png = os.path.join(os.path.dirname(args.out), f"report_{m}.png")
+        plot(m, rows[m], fronts[m], "default", png, os.path.join(args.build_root, "plot"), term)
+        plots[m] = os.path.basename(png)
+
+    golden = {}
+    try:
+        with open(os.path.join(ROOT, "tests", "data", "golden_hashes.txt")) as f:
+            for line in f:
+                k, v = line.split()
+                golden[k] = v
+    except (OSError, ValueError):
+        pass
+
+    write_report(args, started, time.time() - t_start, t_built - t_start, points, measured, failed, rows, fronts,
+                 dominated, plots, bench, mcu, golden, load_before, load_after, tol_floor, term)
+    log(f"wrote {os.path.relpath(args.out, ROOT)} and {', '.join(plots.values())} in {time.time() - t_start:.0f} s")
+
+
+def changed(name):
+    for p in POINTS:
+        if p[0] == name:
+            return defines_str(p[2]) or "-"
+    return "?"
+
+
+def described(name):
+    for p in POINTS:
+        if p[0] == name:
+            return p[3]
+    return ""
+
+
+def versus(rows, name, ref="default"):
+    a, b = rows[name], rows[ref]
+    dt = (a["ns_px"] / b["ns_px"] - 1) * 100
+    er = a["mean_abs"] / b["mean_abs"] if b["mean_abs"] > 0 else float("inf")
+    return dt, er
+
+
+def write_report(args, started, elapsed, build_s, points, measured, failed, rows, fronts, dominated, plots, bench, mcu,
+                 golden, load_before, load_after, tol_floor, term):
+    rev = git("rev-parse", "--short", "HEAD") or "unknown"
+    dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
+    d = rows["phong"]["default"]
+    L = []
+    w = L.append
+    w("# qraster: speed against error")
+    w("")
+    w(f"Generated by `bash tools/report.sh` on {started.strftime('%Y-%m-%d %H:%M UTC')} from commit {rev}"
+      f"{' with uncommitted changes' if dirty else ''}, in {elapsed / 60:.1f} min ({build_s / 60:.1f} min of builds). "
+      "Do not edit: run the command again.")
+    w("")
+    w("## How it was measured")
+    w("")
+    w(f"- {len(measured)} configurations of the same code, each built in its own directory "
+      f"(`build/sweep/<name>`, `-DQR_EXTRA_DEFINES=...`, Release) with only `qraster_sweep_point` "
+      "(tools/report/sweep_point.cpp).")
+    w(f"- Scene: the default bunny scene, 240x240, in {d['poses']} poses (the default, 7 more rotations of the bunny, "
+      "3 light positions: those of tests/test_modes.cpp).")
+    w(f"- Speed: host CPU time (thread CPU clock) of clear + render() into an RGB565 target, median of {args.reps} "
+      f"frames per pose and mode, summed over the poses; {args.rounds} rounds over all configurations in turn, and "
+      "the figure is the median of the rounds. ns/px = that time / covered pixels (`RenderStats::shaded`, "
+      "fragments that passed the depth test, overdraw included); ns/frame = mean over the poses.")
+    w(f"- Host: {cpu_model()}, {os.cpu_count()} cores; load average {load_before[0]:.1f} before and "
+      f"{load_after[0]:.1f} after the timing rounds (other work on the machine slows the wall clock, "
+      "less the thread CPU time used here).")
+    w(f"- Error: the RGB888 framebuffer against the double reference renderer (host/reference.h), pooled over "
+      "every pose: max and mean |error| per channel in 8-bit levels, PSNR, share of pixels with an error above one "
+      "level (>1) and with none (exact); pixels covered by one image only are counted apart "
+      "(coverage only-int / only-ref) and not in the errors.")
+    w(f"- Pareto front: over (ns/px, mean |error|). A configuration dominates another if it is no slower and no less "
+      f"accurate and strictly better in one; times closer than the larger of the two configurations' round-to-round "
+      f"spread (at least {tol_floor * 100:.0f}%) count as equal.")
+    w("")
+
+    # Default.
+    w("## Default configuration")
+    w("")
+    w("| mode | ns/frame | ns/px | max | mean | PSNR dB | >1 | exact | coverage only-int/only-ref | golden hash |")
+    w("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+    for m in MODES:
+        r = rows[m]["default"]
+        g = golden.get(m)
+        gh = "matches" if g == r["hash"] else (f"differs ({r['hash']} vs {g})" if g else "no golden file")
+        w(f"| {m} | {r['ns_frame']:.0f} | {fmt_ns(r['ns_px'])} | {r['max_abs']} | {fmt_err(r['mean_abs'])} | "
+          f"{r['psnr']:.2f} | {pct(r['over1'])} | {pct(r['exact'])} | {r['only_test']}/{r['only_ref']} | {gh} |")
+    w("")
+    w(f"Pow table: {d['pow_entries']} entries ({d['pow_bytes']} bytes), exhaustive error {d['pow_table_error']:.3f} "
+      "levels. The golden hash is that of the default pose's RGB565 frame (tests/data/golden_hashes.txt).")
+    w("")
+
+    # Sweep tables.
+    for m in MODES:
+        w(f"## Sweep: {m}")
+        w("")
+        w("| configuration | changes | ns/frame | ns/px | spread | vs default | max | mean | mean vs default | PSNR dB | >1 | "
+          "exact | coverage | pow table | front |")
+        w("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+        for name in measured:
+            r = rows[m][name]
+            dt, er = versus(rows[m], name)
+            on = "yes" if name in fronts[m] else "no"
+            noise = abs(dt) <= 100 * max(tol_floor, r["spread"], rows[m]["default"]["spread"])
+            w(f"| {name} | `{changed(name)}` | {r['ns_frame']:.0f} | {fmt_ns(r['ns_px'])} | {r['spread'] * 100:.1f}% | "
+              f"{dt:+.1f}%{' (noise)' if noise and name != 'default' else ''} | {r['max_abs']} | {fmt_err(r['mean_abs'])} | x{er:.2f} | {r['psnr']:.2f} | {pct(r['over1'])} | "
+              f"{pct(r['exact'])} | {r['only_test']}/{r['only_ref']} | {r['pow_entries']} | {on} |")
+        w("")
+        w(f"![{m}: speed against error]({plots[m]})")
+        w("")
+        w(front_text(m, rows[m], fronts[m], dominated[m]))
+        w("")
+    if failed:
+        w("### Configurations that did not build or run")
+        w("")
+        for name, why in failed.items():
+            w(f"- **{name}** (`{changed(name)}`):")
+            w("")
+            w("```")
+            w(why.rstrip())
+            w("```")
+        w("")
+
+    # Per-vertex against per-fragment.
+    w("## Per-vertex against per-fragment lighting")
+    w("")
+    w("Each mode against the per-fragment (phong) double reference: `int` is the integer image of that mode, `ref` the "
+      "double reference of that mode, so `ref` is what per-vertex lighting itself costs and `int` adds the integer "
+      "arithmetic. Diffuse has no specular term at all, so its figures include the missing highlight.")
+    w("")
+    w("| configuration | gouraud int: max / mean / PSNR / >1 | gouraud ref: max / mean / PSNR / >1 | "
+      "diffuse int: max / mean / PSNR / >1 | diffuse ref: max / mean / PSNR / >1 |")
+    w("|---|---|---|---|---|")
+
+    def vs(s):
+        return f"{s['max_abs']} / {fmt_err(s['mean_abs'])} / {s['psnr_db']:.2f} / {pct(s['share_over1'])}"
+    for name in measured:
+        g, df = rows["gouraud"][name], rows["diffuse"][name]
+        w(f"| {name} | {vs(g['int_vs_phong'])} | {vs(g['ref_vs_phong'])} | {vs(df['int_vs_phong'])} | "
+          f"{vs(df['ref_vs_phong'])} |")
+    w("")
+
+    # Knobs.
+    w("## Which knobs matter")
+    w("")
+    w("Per group, the range over its configurations of the change in phong ns/px and of the mean error "
+      "relative to the default (gouraud in brackets); a time change inside the measurement spread is noise.")
+    w("")
+    groups = []
+    for name, group, _, _ in points:
+        if name in measured and group != "default" and group not in groups:
+            groups.append(group)
+    w("| group | configurations | phong time | phong mean error | gouraud time | gouraud mean error | max error (phong) |")
+    w("|---|---|---:|---:|---:|---:|---:|")
+    for group in groups:
+        names = [p[0] for p in points if p[1] == group and p[0] in measured]
+        cells = []
+        for m in ("phong", "gouraud"):
+            dts = [versus(rows[m], nm)[0] for nm in names]
+            ers = [versus(rows[m], nm)[1] for nm in names]
+            cells.append(f"{min(dts):+.1f}% .. {max(dts):+.1f}%")
+            cells.append(f"x{min(ers):.2f} .. x{max(ers):.2f}")
+        mx = [rows["phong"][nm]["max_abs"] for nm in names]
+        w(f"| {group} | {', '.join(names)} | {cells[0]} | {cells[1]} | {cells[2]} | {cells[3]} | "
+          f"{min(mx)} .. {max(mx)} |")
+    w("")
+    w("What each configuration changes:")
+    w("")
+    for name in measured:
+        w(f"- **{name}** (`{changed(name)}`): {described(name)}.")
+    w("")
+
+    # Google Benchmark.
+    w("## Google Benchmark, default configuration")
+    w("")
+    gb = bench.get("qraster_bench", {})
+    if "benchmarks" in gb:
+        w("`qraster_bench --benchmark_min_time=0.5` (the default pose only):")
+        w("")
+        w("| benchmark | real time us | CPU time us | covered px | CPU ns per covered px | triangles rasterized |")
+        w("|---|---:|---:|---:|---:|---:|")
+        for b in gb["benchmarks"]:
+            tp = b.get("time_per_px")
+            w(f"| {b['name']} | {b['real_time']:.1f} | {b['cpu_time']:.1f} | {b.get('covered_px', 0):.0f} | "
+              f"{(tp * 1e9) if tp else 0:.1f} | {b.get('triangles', 0):.0f} |")
+        w("")
+    else:
+        w(f"qraster_bench failed: `{gb.get('error', 'not run')}`")
+        w("")
+    st = bench.get("qraster_bench_stages", {})
+    if "benchmarks" in st:
+        stages = [b for b in st["benchmarks"] if b["name"].startswith("stages/")]
+        frames = {b["name"]: b for b in st["benchmarks"] if b["name"].startswith("frame/")}
+        w("Per-stage split (`qraster_bench_stages`: its own copy of the pipeline with the QR_PROFILE marks reading "
+          "the TSC; a stage runs from its mark to the next; shares of CPU time per frame):")
+        w("")
+        w("| mode | frame (uniforms, cache reset) | vertex | setup | pixel | marks per frame | profiled frame CPU us | "
+          "unprofiled frame CPU us |")
+        w("|---|---:|---:|---:|---:|---:|---:|---:|")
+        plain = {b["name"]: b for b in gb.get("benchmarks", [])}
+        for b in stages:
+            mode = b["name"].split("/", 1)[1]
+            cells = [f"{b[k + '_ns'] / 1000:.0f} us ({b[k + '_pct']:.1f}%)" for k in ("frame", "vertex", "setup", "pixel")]
+            prof = frames.get("frame/" + mode, {}).get("cpu_time", float("nan"))
+            unprof = plain.get("frame/" + mode, {}).get("cpu_time", float("nan"))
+            w(f"| {mode} | {' | '.join(cells)} | {b['marks']:.0f} | {prof:.0f} | {unprof:.0f} |")
+        w("")
+        w("The difference between the last two columns is what the marks cost (plus noise); the split is only as "
+          "good as that difference is small.")
+        w("")
+    else:
+        w(f"qraster_bench_stages failed: `{st.get('error', 'not run')}`")
+        w("")
+
+    # MCU.
+    w("## MCU instruction counts (tools/bench_mcu.sh)")
+    w("")
+    status, text = mcu
+    if status == "ok":
+        w("Output of `bash tools/bench_mcu.sh` (QEMU mps2-an385, default configuration as built by that script):")
+        w("")
+        w("```")
+        w(text)
+        w("```")
+    else:
+        w(f"Not included: {text.splitlines()[0] if text else status}.")
+        if status == "failed" and len(text.splitlines()) > 1:
+            w("")
+            w("```")
+            w("\n".join(text.splitlines()[1:]))
+            w("```")
+    w("")
+    with open(args.out, "w") as f:
+        f.write("\n".join(L))
+
+
+def front_text(mode, rows, fr, dom):
+    d = rows["default"]
+    s = []
+    on = sorted(fr, key=lambda n: rows[n]["ns_px"])
+    s.append(f"Pareto front ({mode}), fastest first: " + ", ".join(
+        f"{n} ({fmt_ns(rows[n]['ns_px'])} ns/px, mean {fmt_err(rows[n]['mean_abs'])})" for n in on) + ".")
+    if "default" in fr:
+        s.append(f"**The default is on the front** ({mode}): no configuration is both at least as fast (within the "
+                 "noise) and at least as accurate.")
+    else:
+        parts = []
+        for n in dom["default"]:
+            r = rows[n]
+            dt = (r["ns_px"] / d["ns_px"] - 1) * 100
+            parts.append(f"{n} (`{changed(n)}`: {fmt_ns(r['ns_px'])} ns/px, {dt:+.1f}%; mean {fmt_err(r['mean_abs'])} "
+                         f"against {fmt_err(d['mean_abs'])}; max {r['max_abs']} against {d['max_abs']}; "
+                         f"pow table {r['pow_entries']} entries against {d['pow_entries']}) — {described(n)}")
+        s.append(f"**The default is not on the front** ({mode}); it is dominated by: " + "; ".join(parts) + ".")
+    return "\n\n".join(s)
+
+
+if __name__ == "__main__":
+    main()

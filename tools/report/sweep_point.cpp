@@ -1,0 +1,241 @@
+// qraster_sweep_point: one point of the speed-against-error sweep. The build
+// configuration is the point (QR_EXTRA_DEFINES, tools/report.sh); this
+// program renders the default scene and ten more poses (the rotations and
+// light positions of tests/test_modes.cpp) in each mode and prints one JSON
+// line per mode:
+//
+//   speed   host time per frame (clear + render, RGB565, 240x240) as the
+//           median over --reps frames of each pose, averaged over the poses,
+//           in thread CPU time (ns_frame) and wall-clock time (ns_frame_wall);
+//           ns_px = summed medians / summed covered pixels
+//   error   against the double reference (host/reference.h), on the RGB888
+//           framebuffer (as tests/test_modes.cpp), pooled over every pose:
+//           max/mean abs error in 8-bit levels, PSNR, share > 1 level, share
+//           exact, and the pixels covered by only one of the two images
+//   hash    FNV-1a of the default scene's RGB565 frame (tests/data/golden_hashes.txt)
+//   int_vs_phong, ref_vs_phong
+//           each mode against the per-fragment (phong) reference: the integer
+//           image, and the double reference of the same mode, i.e. what
+//           per-vertex lighting itself costs, with and without the integer
+//           arithmetic
+//
+// Usage: qraster_sweep_point --name NAME [--reps N] [--no-errors] [--no-timing] [--scene FILE]
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "convert.h"
+#include "frame_runner.h"
+#include "gltf_scene.h"
+#include "metrics.h"
+#include "reference.h"
+#include "simulate.h"
+
+#ifndef QR_DEFAULT_SCENE
+#define QR_DEFAULT_SCENE "assets/bunny.gltf"
+#endif
+
+namespace {
+
+using namespace qr;
+using namespace qr::host;
+
+constexpr int kSize = 240;
+const Mode kModes[] = {Mode::diffuse, Mode::gouraud, Mode::phong};
+
+Shading shading_of(Mode m) {
+    return m == Mode::diffuse ? Shading::diffuse : m == Mode::gouraud ? Shading::gouraud : Shading::phong;
+}
+
+// The poses of tests/test_modes.cpp; the first is the default scene.
+std::vector<Pose> poses() {
+    std::vector<Pose> v;
+    const double rot[][3] = {{0, 0, 0}, {0, 40, 0}, {0, 95, 0}, {0, 180, 0}, {0, 260, 0}, {25, 0, 0}, {-20, 60, 10}, {10, 140, -15}};
+    for (const auto& r : rot) {
+        Pose p;
+        p.rotate_deg = {r[0], r[1], r[2]};
+        v.push_back(p);
+    }
+    for (const glm::dvec3 l : {glm::dvec3(20, 30, 10), glm::dvec3(-25, 5, 20), glm::dvec3(0, 12, 30)}) {
+        Pose p;
+        p.rotate_deg = {0, 30, 0};
+        p.set_light = true;
+        p.light = l;
+        v.push_back(p);
+    }
+    return v;
+}
+
+double thread_cpu_ns() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec * 1e9 + ts.tv_nsec;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Images of every pose stacked vertically, so one compare_images pools them.
+struct Stack {
+    std::vector<uint8_t> rgb, covered;
+    void add(const std::vector<uint8_t>& r, const std::vector<uint8_t>& c) {
+        rgb.insert(rgb.end(), r.begin(), r.end());
+        covered.insert(covered.end(), c.begin(), c.end());
+    }
+};
+
+// FNV-1a over the RGB565 framebuffer, little-endian bytes.
+uint64_t fnv1a(const std::vector<uint16_t>& px) {
+    uint64_t h = 1469598103934665603ull;
+    for (uint16_t v : px)
+        for (int k = 0; k < 2; ++k) h = (h ^ ((v >> (8 * k)) & 0xFF)) * 1099511628211ull;
+    return h;
+}
+
+std::string stats_json(const ErrorStats& e) {
+    char b[512];
+    std::snprintf(b, sizeof b,
+                  "{\"max_abs\": %d, \"mean_abs\": %.6g, \"psnr_db\": %.4f, \"share_over1\": %.6g, \"share_exact\": %.6g, "
+                  "\"covered_both\": %ld, \"only_test\": %ld, \"only_ref\": %ld}",
+                  e.max_abs, e.mean_abs, e.psnr_db, e.share_over1, e.share_exact, e.covered_both, e.only_test, e.only_ref);
+    return b;
+}
+
+struct Options {
+    std::string name, scene = QR_DEFAULT_SCENE;
+    int reps = 15;
+    bool errors = true, timing = true;
+};
+
+Options parse(int argc, char** argv) {
+    Options o;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc) throw std::runtime_error(a + ": missing value");
+            return argv[++i];
+        };
+        if (a == "--name") o.name = value();
+        else if (a == "--scene") o.scene = value();
+        else if (a == "--reps") o.reps = std::max(1, std::atoi(value().c_str()));
+        else if (a == "--no-errors") o.errors = false;
+        else if (a == "--no-timing") o.timing = false;
+        else throw std::runtime_error("unknown option '" + a + "' (usage: qraster_sweep_point --name NAME [--reps N] "
+                                      "[--no-errors] [--no-timing] [--scene FILE])");
+    }
+    if (o.name.empty()) throw std::runtime_error("--name NAME is required");
+    return o;
+}
+
+int run(const Options& o) {
+    const Scene base = load_gltf_scene(o.scene);
+    std::vector<Scene> scenes;
+    std::vector<std::unique_ptr<ConvertedScene>> conv;
+    for (const Pose& p : poses()) {
+        Scene s = base;
+        apply_pose(s, p);
+        conv.push_back(convert_scene(s));
+        scenes.push_back(std::move(s));
+    }
+    const size_t np = scenes.size();
+
+    // Speed: every (pose, mode) frame once per round, rounds interleaved so
+    // that a slow spell of the machine spreads over all of them.
+    std::vector<std::unique_ptr<bench::FrameRunner>> runners;
+    for (const auto& c : conv) runners.push_back(std::make_unique<bench::FrameRunner>(*c, kSize, kSize));
+    std::vector<std::vector<double>> cpu(np * 3), wall(np * 3);
+    std::vector<RenderStats> stats(np * 3);
+    uint64_t hash[3] = {0, 0, 0};  // of the default scene's frames (pose 0), as tests/test_modes.cpp's Golden test
+    for (size_t p = 0; p < np; ++p)
+        for (int m = 0; m < 3; ++m) {
+            stats[p * 3 + m] = runners[p]->frame(shading_of(kModes[m]));  // also the warm-up
+            if (p == 0) hash[m] = fnv1a(runners[p]->color());
+        }
+    if (o.timing)
+        for (int r = 0; r < o.reps; ++r)
+            for (size_t p = 0; p < np; ++p)
+                for (int m = 0; m < 3; ++m) {
+                    const double c0 = thread_cpu_ns();
+                    const auto w0 = std::chrono::steady_clock::now();
+                    runners[p]->frame(shading_of(kModes[m]));
+                    const auto w1 = std::chrono::steady_clock::now();
+                    const double c1 = thread_cpu_ns();
+                    cpu[p * 3 + m].push_back(c1 - c0);
+                    wall[p * 3 + m].push_back(std::chrono::duration<double, std::nano>(w1 - w0).count());
+                }
+
+    // Error: the RGB888 framebuffers against the reference, pooled over the poses.
+    Stack test[3], ref[3];
+    if (o.errors)
+        for (size_t p = 0; p < np; ++p)
+            for (int m = 0; m < 3; ++m) {
+                const SimFrame f = simulate(*conv[p], shading_of(kModes[m]), PixelFormat::rgb888, kSize, kSize);
+                const RefImage r = render_reference(scenes[p], kModes[m], kSize, kSize);
+                std::vector<uint8_t> rgb;
+                to_rgb888(r, rgb);
+                test[m].add(f.rgb888, f.covered);
+                ref[m].add(rgb, r.covered);
+            }
+    const int h = kSize * static_cast<int>(np);
+
+    const PowTableData& pow = conv[0]->pow;
+    for (int m = 0; m < 3; ++m) {
+        double sum_cpu = 0, sum_wall = 0;
+        long shaded = 0, rasterized = 0;
+        for (size_t p = 0; p < np; ++p) {
+            const size_t k = p * 3 + m;
+            if (o.timing) sum_cpu += median(cpu[k]), sum_wall += median(wall[k]);
+            shaded += stats[k].shaded;
+            rasterized += stats[k].rasterized;
+        }
+        std::string line = "{\"config\": \"" + o.name + "\", \"mode\": \"" + mode_name(kModes[m]) + "\"";
+        char b[1024];
+        std::snprintf(b, sizeof b,
+                      ", \"defines\": {\"QR_POW_METHOD\": %d, \"QR_POW_TABLE_ERROR_MILLI\": %d, \"QR_RSQRT_TABLE_BITS\": %d, "
+                      "\"QR_RSQRT_NEWTON\": %d, \"QR_RSQRT_32BIT\": %d, \"QR_UNIT_FRAC\": %d, \"QR_SUBPIXEL_BITS\": %d, "
+                      "\"QR_DEPTH_BITS\": %d}, \"pow_entries\": %zu, \"pow_bytes\": %zu, \"pow_table_error\": %.4f"
+                      ", \"poses\": %zu, \"reps\": %d, \"shaded\": %ld, \"rasterized\": %ld, \"hash\": \"%016llx\"",
+                      QR_POW_METHOD, QR_POW_TABLE_ERROR_MILLI, QR_RSQRT_TABLE_BITS, QR_RSQRT_NEWTON, QR_RSQRT_32BIT,
+                      QR_UNIT_FRAC, QR_SUBPIXEL_BITS, QR_DEPTH_BITS, pow.values.size(),
+                      pow.values.size() * sizeof(pow.values[0]), pow.max_error_levels, np, o.timing ? o.reps : 0, shaded,
+                      rasterized, static_cast<unsigned long long>(hash[m]));
+        line += b;
+        if (o.timing) {
+            std::snprintf(b, sizeof b, ", \"ns_frame\": %.1f, \"ns_frame_wall\": %.1f, \"ns_px\": %.4f, \"ns_px_wall\": %.4f",
+                          sum_cpu / np, sum_wall / np, sum_cpu / shaded, sum_wall / shaded);
+            line += b;
+        }
+        if (o.errors) {
+            line += ", \"error\": " + stats_json(compare_images(kSize, h, test[m].rgb, test[m].covered, ref[m].rgb, ref[m].covered));
+            // The per-fragment reference is ref[2].
+            line += ", \"int_vs_phong\": " +
+                    stats_json(compare_images(kSize, h, test[m].rgb, test[m].covered, ref[2].rgb, ref[2].covered));
+            line += ", \"ref_vs_phong\": " +
+                    stats_json(compare_images(kSize, h, ref[m].rgb, ref[m].covered, ref[2].rgb, ref[2].covered));
+        }
+        line += "}";
+        std::printf("%s\n", line.c_str());
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        return run(parse(argc, argv));
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "qraster_sweep_point: %s\n", e.what());
+        return 1;
+    }
+}
