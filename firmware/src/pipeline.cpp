@@ -89,11 +89,16 @@ void shift_w(ClipVertex* v, int n, int32_t dw) {
     for (int i = 0; i < n; ++i) v[i].w += dw;
 }
 
-uint32_t vertex_outcode(const View& view, const ClipVertex& v) {
-    ClipVertex s = v;
-    s.w -= view.znear;
-    uint32_t code = outcode(view.planes, s) & 1u;  // near plane on the shifted w
-    code |= outcode(view.planes, v) & ~1u;        // guard planes on the true w
+// The clip planes a vertex is outside of: bit 0 the near plane, bits 1-4
+// the guard band (the same planes as View::planes, with their zero terms dropped).
+uint32_t vertex_outcode(const View& view, int32_t x, int32_t y, int32_t w) {
+    const ClipPlanes& p = view.planes;
+    const int64_t fx = p.a[1] * x, fy = p.b[4] * y;
+    uint32_t code = w < view.znear ? 1u : 0u;
+    code |= (fx + p.c[1] * w < 0) ? 2u : 0u;
+    code |= (p.c[2] * w - fx < 0) ? 4u : 0u;
+    code |= (p.c[3] * w - fy < 0) ? 8u : 0u;
+    code |= (fy + p.c[4] * w < 0) ? 16u : 0u;
     return code;
 }
 
@@ -122,7 +127,7 @@ struct Frame3 {
     RenderStats& st;
 
     VertexCacheEntry& vertex(uint16_t index) {
-        VertexCacheEntry& e = work.entries[index % work.capacity];
+        VertexCacheEntry& e = work.entries[index < work.capacity ? index : index % work.capacity];
         if (e.valid && e.index == index) return e;
         QR_PROFILE(kStageVertex);
         const VertexIn in{scene.positions[index], scene.normals[index]};
@@ -133,8 +138,7 @@ struct Frame3 {
         e.cy = p.y;
         e.w = -p.z;
         Shader::vertex(u, in, e.varying);
-        ClipVertex cv{e.cx, e.cy, e.w, {}};
-        e.outcode = static_cast<uint8_t>(vertex_outcode(view, cv));
+        e.outcode = static_cast<uint8_t>(vertex_outcode(view, e.cx, e.cy, e.w));
         if (e.outcode == 0) {
             const ScreenVertex s = project(view, e.cx, e.cy, e.w);
             e.x = s.x;
@@ -147,23 +151,31 @@ struct Frame3 {
 
     void triangle(uint16_t i0, uint16_t i1, uint16_t i2) {
         ++st.triangles;
-        // Copy out: a small cache may evict one entry while fetching the next.
-        VertexCacheEntry v[3] = {vertex(i0), vertex(i1), vertex(i2)};
+        // A cache holding every vertex cannot evict: point into it. A smaller
+        // one may evict an entry while fetching the next, so copy out.
+        VertexCacheEntry copy[3];
+        const VertexCacheEntry* v[3];
+        if (work.capacity >= scene.vertex_count) {
+            v[0] = &vertex(i0), v[1] = &vertex(i1), v[2] = &vertex(i2);
+        } else {
+            copy[0] = vertex(i0), copy[1] = vertex(i1), copy[2] = vertex(i2);
+            v[0] = &copy[0], v[1] = &copy[1], v[2] = &copy[2];
+        }
         QR_PROFILE(kStageSetup);
-        if (v[0].outcode & v[1].outcode & v[2].outcode) return;  // all outside one plane
-        if ((v[0].outcode | v[1].outcode | v[2].outcode) == 0) {
+        if (v[0]->outcode & v[1]->outcode & v[2]->outcode) return;  // all outside one plane
+        if ((v[0]->outcode | v[1]->outcode | v[2]->outcode) == 0) {
             ScreenVertex s[3];
-            for (int k = 0; k < 3; ++k) s[k] = {v[k].x, v[k].y, v[k].w, v[k].rw, v[k].depth, v[k].varying};
+            for (int k = 0; k < 3; ++k) s[k] = {v[k]->x, v[k]->y, v[k]->w, v[k]->rw, v[k]->depth, v[k]->varying};
             setup(s);
             return;
         }
         ++st.clipped;
         ClipVertex in[3], out[kClipMaxVertices];
         for (int k = 0; k < 3; ++k) {
-            in[k].x = v[k].cx, in[k].y = v[k].cy, in[k].w = v[k].w;
-            for (int j = 0; j < Shader::kVaryings; ++j) in[k].varying[j] = v[k].varying[j];
+            in[k].x = v[k]->cx, in[k].y = v[k]->cy, in[k].w = v[k]->w;
+            for (int j = 0; j < Shader::kVaryings; ++j) in[k].varying[j] = v[k]->varying[j];
         }
-        const uint32_t mask = v[0].outcode | v[1].outcode | v[2].outcode;
+        const uint32_t mask = v[0]->outcode | v[1]->outcode | v[2]->outcode;
         int n = 0;
         if (mask & 1u) {  // near plane first, on w - znear
             shift_w(in, 3, -view.znear);

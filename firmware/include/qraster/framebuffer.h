@@ -18,9 +18,23 @@ inline uint8_t colour_to_u8(qc16_t c) {
     return static_cast<uint8_t>((v * 255 + (1 << 15)) >> 16);
 }
 
+// 8 bits to 5 and 6, rounded: round(v * 31 / 255), round(v * 63 / 255). As
+// tables built at compile time, so the store needs no division (ARMv6-M has none).
+struct Rgb565Tables {
+    uint8_t to5[256], to6[256];
+};
+constexpr Rgb565Tables make_rgb565_tables() {
+    Rgb565Tables t{};
+    for (uint32_t v = 0; v < 256; ++v) {
+        t.to5[v] = static_cast<uint8_t>((v * 31u + 127u) / 255u);
+        t.to6[v] = static_cast<uint8_t>((v * 63u + 127u) / 255u);
+    }
+    return t;
+}
+inline constexpr Rgb565Tables kRgb565Tables = make_rgb565_tables();
+
 inline uint16_t rgb888_to_rgb565(Rgb8 c) {
-    const uint32_t r5 = (c.r * 31u + 127u) / 255u, g6 = (c.g * 63u + 127u) / 255u, b5 = (c.b * 31u + 127u) / 255u;
-    return static_cast<uint16_t>((r5 << 11) | (g6 << 5) | b5);
+    return static_cast<uint16_t>((kRgb565Tables.to5[c.r] << 11) | (kRgb565Tables.to6[c.g] << 5) | kRgb565Tables.to5[c.b]);
 }
 
 // Luma (ITU-R BT.601 weights, integer) to 4 bits, for the 16-grey OLED.

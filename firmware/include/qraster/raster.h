@@ -99,6 +99,7 @@ struct Rasterizer {
         uint32_t vr[Shader::kVaryings];
         for (int k = 0; k < Shader::kVaryings; ++k) vr[k] = var[k].start;
         EdgeT r0 = e0, r1 = e1, r2 = e2;
+        uint32_t fragments = 0, shaded = 0;
         for (int py = py0; py <= py1; ++py) {
             EdgeT c0 = r0, c1 = r1, c2 = r2;
             bool seen = false;
@@ -108,13 +109,13 @@ struct Rasterizer {
                     continue;
                 }
                 seen = true;
-                ++st.fragments;
+                ++fragments;
                 const uint32_t n = static_cast<uint32_t>(px - px0);
                 const uint32_t z = (zr + depth.gx * n) >> kDepthShift;
                 depth_t* zp = t.depth + py * t.width + px;
                 if (z >= *zp) continue;
                 *zp = static_cast<depth_t>(z);
-                ++st.shaded;
+                ++shaded;
                 int32_t v[Shader::kVaryings];
                 shade_varyings(vr, dr, n, v);
                 qc16_t rgb[3];
@@ -129,6 +130,8 @@ struct Rasterizer {
             dr += dplane.gy;
             for (int k = 0; k < Shader::kVaryings; ++k) vr[k] += var[k].gy;
         }
+        st.fragments += fragments;
+        st.shaded += shaded;
     }
 
     void shade_varyings(const uint32_t* vr, uint32_t dr, uint32_t n, int32_t* v) const {
