@@ -695,3 +695,31 @@ TEST_F(BadInput, SeveralMeshesCamerasAndLightsNoticeWhatIsUsed) {
 }
 
 }  // namespace
+
+// ------------------------------------------------------------ core bugs found by fuzzing
+
+namespace {
+
+// CORE BUG (firmware/src/clip.cpp distance(), reported to the lead): the clip
+// planes' a*x + b*y + c*w overflows int64 when the focal length f (Q16 pixels,
+// height/2 * 1/tan(yfov/2)) times a camera-space coordinate passes 2^63. A
+// glTF camera with yfov = 0.001 (convert_scene accepts yfov > 1e-4) and the
+// mesh 120 units to its side (within the camera-space range at this scale)
+// gives f = 1.57e10 and x = -1.0e9 MU. Nothing is in view; the release build
+// happens to classify the vertices right, but the overflow is undefined
+// behaviour: under the sanitize preset UBSan stops this test at clip.cpp:7.
+TEST(CoreBug, NarrowFieldOfViewWithTheMeshBesideTheCamera) {
+    Scene s = qr::test::plane_scene(64);
+    qr::test::add_triangle(s.mesh, {-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0, 0.5, 0});
+    s.nodes[1].translation = {120, 0, 10};
+    s.camera.yfov = 0.001;
+    s.camera.znear = 1;
+    const auto c = qr::host::convert_scene(s);
+    const auto f = qr::host::simulate(*c, qr::Shading::phong, qr::host::PixelFormat::rgb888, 240, 240);
+    EXPECT_EQ(covered(f), 0);
+    EXPECT_EQ(f.stats.rasterized, 0u);
+    const auto ref = qr::host::render_reference(s, qr::host::Mode::phong, 240, 240);
+    EXPECT_EQ(std::count(ref.covered.begin(), ref.covered.end(), 1), 0);
+}
+
+}  // namespace

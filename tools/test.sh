@@ -33,4 +33,8 @@ for preset in $(bash tools/cross_presets.sh); do
     ctest --preset "$preset"
   fi
 done
+# libFuzzer targets under ASan + UBSan (clang), about a minute each.
+step "fuzz"
+bash tools/fuzz.sh 60
+
 step "all tests passed"

@@ -305,11 +305,13 @@ int run(const Options& o) {
             const double bus_ms = sent * 8.0 / bits_per_s * 1e3;
             const double bus_fps = sent ? 1e3 / bus_ms : INFINITY;
             const double render_fps = 1e3 / render_ms;
+            // On hardware the measured send time counts too (each transfer costs a system call).
+            const double bus_limit_ms = o.capture.empty() ? std::max(bus_ms, send_ms) : bus_ms;
             std::printf("frame %ld: sent %s B in %u windows, %u transfers (%s) | full %s, spans %s, rect %s B | bus %.2f ms = %.0f fps "
                         "at %.1f MHz (measured send %.2f ms) | render %.2f ms = %.0f fps | limit: %s\n",
                         frame, grouped(sent).c_str(), ur.windows, panel.counts().transfers - transfers_before, o.partial_name,
                         grouped(alt[0]).c_str(), grouped(alt[1]).c_str(), grouped(alt[2]).c_str(), bus_ms, bus_fps, o.speed / 1e6,
-                        send_ms, render_ms, render_fps, bus_fps < render_fps ? "bus" : "render");
+                        send_ms, render_ms, render_fps, bus_limit_ms > render_ms ? "bus" : "render");
             if (frame > 0) {  // frame 0 is always a full frame
                 ++counted;
                 sum_render_ms += render_ms;
