@@ -700,14 +700,15 @@ TEST_F(BadInput, SeveralMeshesCamerasAndLightsNoticeWhatIsUsed) {
 
 namespace {
 
-// CORE BUG (firmware/src/clip.cpp distance(), reported to the lead): the clip
-// planes' a*x + b*y + c*w overflows int64 when the focal length f (Q16 pixels,
+// CORE BUG (reported to the lead): the guard-band planes' f*x (and f*y) in
+// vertex_outcode() (firmware/src/pipeline.cpp) and distance()
+// (firmware/src/clip.cpp) overflow int64 when the focal length f (Q16 pixels,
 // height/2 * 1/tan(yfov/2)) times a camera-space coordinate passes 2^63. A
 // glTF camera with yfov = 0.001 (convert_scene accepts yfov > 1e-4) and the
 // mesh 120 units to its side (within the camera-space range at this scale)
 // gives f = 1.57e10 and x = -1.0e9 MU. Nothing is in view; the release build
 // happens to classify the vertices right, but the overflow is undefined
-// behaviour: under the sanitize preset UBSan stops this test at clip.cpp:7.
+// behaviour: under the sanitize preset UBSan stops this test there.
 TEST(CoreBug, NarrowFieldOfViewWithTheMeshBesideTheCamera) {
     Scene s = qr::test::plane_scene(64);
     qr::test::add_triangle(s.mesh, {-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0, 0.5, 0});

@@ -43,8 +43,9 @@ size_t replay(const std::string& folder, int (*one)(const uint8_t*, size_t)) {
 TEST(FuzzRegress, SceneSeedCorpus) { EXPECT_GE(replay("tests/fuzz/corpus/fuzz_scene", fuzz_scene_one), 10u); }
 TEST(FuzzRegress, SceneFindings) { replay("tests/data/fuzz/fuzz_scene", fuzz_scene_one); }
 TEST(FuzzRegress, RasterSeedCorpus) { EXPECT_GE(replay("tests/fuzz/corpus/fuzz_raster", fuzz_raster_one), 10u); }
-// clip_distance_overflow: a core bug (firmware/src/clip.cpp distance() overflows
-// int64 for a narrow field of view); fails under the sanitize preset until fixed.
+// clip_distance_overflow: a core bug (the guard-band planes' f*x overflows int64
+// for a narrow field of view, pipeline.cpp vertex_outcode() and clip.cpp
+// distance()); fails under the sanitize preset until the core is fixed.
 TEST(FuzzRegress, RasterFindings) { EXPECT_GE(replay("tests/data/fuzz/fuzz_raster", fuzz_raster_one), 1u); }
 
 }  // namespace

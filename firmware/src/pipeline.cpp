@@ -71,15 +71,21 @@ View make_view(const FixedScene& s, const SceneGraph& g, const Target& t) {
     v.depth_far = wc + s.bound_radius > v.depth_near + 1 ? wc + s.bound_radius : v.depth_near + 1;
     const int64_t k = (static_cast<int64_t>(kDepthMax) * v.depth_far) / (v.depth_far - v.depth_near);
     v.depth_k = k > (int64_t{1} << 38) ? (int64_t{1} << 38) : k;
-    // Clip planes d = a x + b y + c w >= 0 (Q16 pixels * LU; near in LU).
-    const int64_t gb = static_cast<int64_t>(kGuardBand) << 16;
-    const int64_t w16 = static_cast<int64_t>(t.width) << 16, h16 = static_cast<int64_t>(t.height) << 16;
+    // Clip planes d = a x + b y + c w >= 0 (Q16 pixels * CU; near in CU).
+    // Only their signs and ratios matter, so a narrow field of view (a long
+    // focal length) scales all coefficients down until a * x fits 64 bits
+    // for any int32 x: f < 2^31 keeps |d| < 2^63.
+    int sh = 0;
+    while ((v.f_q16 >> sh) >= (int64_t{1} << 31)) ++sh;
+    const int64_t f = v.f_q16 >> sh, gb = (static_cast<int64_t>(kGuardBand) << 16) >> sh;
+    const int64_t cx = v.cx_q16 >> sh, cy = v.cy_q16 >> sh;
+    const int64_t w16 = (static_cast<int64_t>(t.width) << 16) >> sh, h16 = (static_cast<int64_t>(t.height) << 16) >> sh;
     ClipPlanes& p = v.planes;
-    p.a[0] = 0, p.b[0] = 0, p.c[0] = 1;                              // w >= znear: handled via c and the offset below
-    p.a[1] = v.f_q16, p.b[1] = 0, p.c[1] = v.cx_q16 + gb;            // X >= -guard
-    p.a[2] = -v.f_q16, p.b[2] = 0, p.c[2] = w16 - v.cx_q16 + gb;     // X <= width + guard
-    p.a[3] = 0, p.b[3] = -v.f_q16, p.c[3] = v.cy_q16 + gb;           // Y >= -guard
-    p.a[4] = 0, p.b[4] = v.f_q16, p.c[4] = h16 - v.cy_q16 + gb;      // Y <= height + guard
+    p.a[0] = 0, p.b[0] = 0, p.c[0] = 1;              // w >= znear: handled via c and the offset below
+    p.a[1] = f, p.b[1] = 0, p.c[1] = cx + gb;        // X >= -guard
+    p.a[2] = -f, p.b[2] = 0, p.c[2] = w16 - cx + gb;  // X <= width + guard
+    p.a[3] = 0, p.b[3] = -f, p.c[3] = cy + gb;       // Y >= -guard
+    p.a[4] = 0, p.b[4] = f, p.c[4] = h16 - cy + gb;   // Y <= height + guard
     return v;
 }
 

@@ -5,16 +5,20 @@ qraster_sweep_point, and writes docs/report.md and docs/report_<mode>.png.
 Every figure in the report comes from this run. Run through tools/report.sh.
 
 Phases: build every point; errors (one run per point, deterministic);
-timing (--rounds rounds over all points in turn, so a busy spell of the
-machine spreads over every point; each point's figure is the median of its
-rounds); Google Benchmark and the per-stage split of the default build;
-tools/bench_mcu.sh if present; the report.
+timing (every point's program stays up in --serve mode, plus a second
+process of the default as a control, and each of --rounds rounds asks each
+of them in a shuffled order for one frame of every pose and mode, so that a
+busy spell of the machine spreads over all of them; a point's figure is the
+first quartile of its rounds per pose and mode); Google Benchmark and the
+per-stage split of the default build; tools/bench_mcu.sh if present; the
+report.
 """
 import argparse
 import datetime
 import json
 import os
 import platform
+import random
 import shutil
 import subprocess
 import sys
@@ -22,6 +26,7 @@ import time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 MODES = ["diffuse", "gouraud", "phong"]
+CONTROL = "default-control"  # a second process of the default build, timed like any configuration
 
 # name, group, defines, what the point changes (words only: figures come from the run).
 POINTS = [
@@ -31,7 +36,9 @@ POINTS = [
     ("pow-squaring", "pow method", {"QR_POW_METHOD": 2}, "x^s by repeated squaring in Q30, no table"),
     ("pow-by-x", "pow method", {"QR_POW_METHOD": 3},
      "pow table indexed by x, uniform over [0, 1], interpolated; no cut-off where x^s falls below a quarter level"),
-    ("pow-err-0.1", "pow table bound", {"QR_POW_TABLE_ERROR_MILLI": 100}, "pow table error bound 0.1 level (finer step)"),
+    ("pow-err-0.3", "pow table bound", {"QR_POW_TABLE_ERROR_MILLI": 300},
+     "pow table error bound 0.3 level (finer step; below about 0.25 level the table's cut-off at a quarter level "
+     "dominates and methods 0 and 1 cannot meet the bound)"),
     ("pow-err-2", "pow table bound", {"QR_POW_TABLE_ERROR_MILLI": 2000}, "pow table error bound 2 levels (coarser step)"),
     ("pow-err-8", "pow table bound", {"QR_POW_TABLE_ERROR_MILLI": 8000}, "pow table error bound 8 levels (coarser step)"),
     ("rsqrt-bits4", "rsqrt table", {"QR_RSQRT_TABLE_BITS": 4}, "rsqrt seed table of 12 entries"),
@@ -115,10 +122,12 @@ def sweep_point(name, args, extra):
     return {r["mode"]: r for r in rows}
 
 
-def median(v):
+def quartile1(v):
+    """First quartile, linear between order statistics (as sweep_point.cpp)."""
     s = sorted(v)
-    n = len(s)
-    return s[n // 2] if n % 2 else 0.5 * (s[n // 2 - 1] + s[n // 2])
+    pos = 0.25 * (len(s) - 1)
+    i = int(pos)
+    return s[i] + (pos - i) * (s[i + 1] - s[i]) if i + 1 < len(s) else s[i]
 
 
 def git(*a):
@@ -126,6 +135,22 @@ def git(*a):
         return subprocess.run(["git"] + list(a), cwd=ROOT, capture_output=True, text=True).stdout.strip()
     except OSError:
         return ""
+
+
+def source_fingerprint():
+    """A hash of every source the sweep builds, to notice edits made while it runs."""
+    import hashlib
+    h = hashlib.sha256()
+    for top in ("CMakeLists.txt", "firmware/CMakeLists.txt", "firmware/include", "firmware/src", "shaders_cpp", "host",
+                "tools/CMakeLists.txt", "tools/bench", "tools/report"):
+        path = os.path.join(ROOT, top)
+        files = [path] if os.path.isfile(path) else sorted(
+            os.path.join(d, f) for d, _, fs in os.walk(path) for f in fs if not f.endswith(".pyc"))
+        for f in files:
+            h.update(os.path.relpath(f, ROOT).encode())
+            with open(f, "rb") as fh:
+                h.update(fh.read())
+    return h.hexdigest()
 
 
 def cpu_model():
@@ -207,7 +232,7 @@ def plot(mode, rows, fronts, default, out_png, work, term):
 set terminal {term} size 1100,750 font "{font}"
 set output "{out_png}"
 set title "{mode}: host CPU time per covered pixel against mean error (sweep of tools/report.sh)"
-set xlabel "ns per covered pixel (host CPU time, median of rounds; bars: min..max of rounds)"
+set xlabel "ns per covered pixel (host CPU time, first quartile of the rounds; bars: odd against even rounds)"
 set ylabel "mean |error| vs double reference (8-bit levels, log scale)"
 set logscale y
 set grid
@@ -232,8 +257,8 @@ plot "{dat}" using 2:3:4:5 with xerrorbars pt 7 ps 1 lc rgb "#808080" title "con
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--jobs", type=int, default=2, help="parallel compile jobs per point (default 2)")
-    ap.add_argument("--rounds", type=int, default=3, help="timing rounds over all points (default 3)")
-    ap.add_argument("--reps", type=int, default=11, help="frames per pose and mode in each round (default 11)")
+    ap.add_argument("--rounds", type=int, default=60,
+                    help="timing rounds; each renders every pose and mode once per configuration (default 60)")
     ap.add_argument("--only", help="comma-separated point names (default: all; 'default' is always added)")
     ap.add_argument("--no-mcu", action="store_true", help="skip tools/bench_mcu.sh")
     ap.add_argument("--mcu-timeout", type=int, default=600, help="seconds for tools/bench_mcu.sh (default 600)")
@@ -243,6 +268,7 @@ def main():
     args.build_root = os.path.abspath(args.build_root)
     t_start = time.time()
     started = datetime.datetime.now(datetime.timezone.utc)
+    fingerprint = source_fingerprint()
 
     points = POINTS
     if args.only:
@@ -271,6 +297,9 @@ def main():
         else:
             failed[name] = tail(logf)
             log(f"[{i}/{n}] FAILED to build {name} (log: {logf})")
+            if name == "default":
+                sys.exit("report: the default configuration does not build, so neither will the others:\n"
+                         + failed[name])
     if "default" not in built:
         sys.exit("report: the default configuration does not build; see " + os.path.join(logs, "default.log"))
     t_built = time.time()
@@ -286,19 +315,37 @@ def main():
             log(f"[{i}/{len(built)}] FAILED: {e}")
     measured = [b for b in built if b in results]
 
-    # 3. Timing, in rounds.
+    # 3. Timing: every configuration's program (and a second process of the
+    # default, the control) stays up; each round asks each of them, in a
+    # shuffled order, for one pass over every pose and mode, so whatever else
+    # the machine does spreads over all of them.
     load_before = loadavg()
-    times = {name: {m: [] for m in MODES} for name in measured}
-    walls = {name: {m: [] for m in MODES} for name in measured}
+    names = measured + [CONTROL]
+    procs = {}
+    for name in names:
+        exe = os.path.join(args.build_root, "default" if name == CONTROL else name, "tools", "qraster_sweep_point")
+        procs[name] = subprocess.Popen([exe, "--name", name, "--serve", "--no-errors"], cwd=ROOT, stdin=subprocess.PIPE,
+                                       stdout=subprocess.PIPE, text=True)
+    for name in names:
+        line = procs[name].stdout.readline()
+        if not line or "ready" not in json.loads(line):
+            sys.exit(f"report: {name}: the timing server did not start")
+    samples = {name: [] for name in names}  # per round: cpu ns per (pose, mode)
+    rng = random.Random(1)
     for r in range(1, args.rounds + 1):
-        for i, name in enumerate(measured, 1):
-            log(f"round {r}/{args.rounds}: [{i}/{len(measured)}] timing {name} ...")
-            t = sweep_point(name, args, ["--no-errors", "--reps", str(args.reps)])
-            for m in MODES:
-                times[name][m].append(t[m]["ns_px"])
-                walls[name][m].append(t[m]["ns_px_wall"])
-                results[name][m].setdefault("ns_frame_rounds", []).append(t[m]["ns_frame"])
-                results[name][m].setdefault("ns_frame_wall_rounds", []).append(t[m]["ns_frame_wall"])
+        if r == 1 or r % 10 == 0 or r == args.rounds:
+            log(f"timing round {r}/{args.rounds} ({len(names)} processes) ...")
+        order = names[:]
+        rng.shuffle(order)
+        for name in order:
+            p = procs[name]
+            p.stdin.write("time\n")
+            p.stdin.flush()
+            samples[name].append(json.loads(p.stdout.readline())["cpu"])
+    for p in procs.values():
+        p.stdin.write("quit\n")
+        p.stdin.flush()
+        p.wait()
     load_after = loadavg()
 
     # 4. Google Benchmark and the per-stage split, default build.
@@ -331,18 +378,26 @@ def main():
         except subprocess.TimeoutExpired:
             mcu = ("failed", f"timed out after {args.mcu_timeout} s")
 
-    # 6. Aggregate.
+    # 6. Aggregate: per (pose, mode) the first quartile over the rounds (other
+    # work on the machine only adds time), summed over the poses; the spread
+    # compares the estimate from the odd rounds with that from the even ones.
+    def estimate(name, mode, rounds):
+        k = MODES.index(mode)
+        poses = len(rounds[0]) // 3
+        return sum(quartile1([rr[p * 3 + k] for rr in rounds]) for p in range(poses))
+
     rows = {m: {} for m in MODES}
-    for name in measured:
+    for name in names:
+        src = "default" if name == CONTROL else name
         for m in MODES:
-            r = results[name][m]
-            tv = times[name][m]
+            r = results[src][m]
             e = r["error"]
+            total = estimate(name, m, samples[name])
+            halves = [estimate(name, m, samples[name][0::2]), estimate(name, m, samples[name][1::2])]
             rows[m][name] = {
-                "ns_px": median(tv), "ns_px_min": min(tv), "ns_px_max": max(tv),
-                "spread": (max(tv) - min(tv)) / median(tv),
-                "ns_px_wall": median(walls[name][m]),
-                "ns_frame": median(r["ns_frame_rounds"]), "ns_frame_wall": median(r["ns_frame_wall_rounds"]),
+                "ns_px": total / r["shaded"], "ns_frame": total / r["poses"],
+                "spread": abs(halves[0] - halves[1]) / total,
+                "ns_px_min": min(halves) / r["shaded"], "ns_px_max": max(halves) / r["shaded"],
                 "max_abs": e["max_abs"], "mean_abs": e["mean_abs"], "psnr": e["psnr_db"],
                 "over1": e["share_over1"], "exact": e["share_exact"],
                 "only_test": e["only_test"], "only_ref": e["only_ref"], "covered": e["covered_both"],
@@ -350,7 +405,11 @@ def main():
                 "pow_entries": r["pow_entries"], "pow_bytes": r["pow_bytes"], "pow_table_error": r["pow_table_error"],
                 "hash": r["hash"], "shaded": r["shaded"], "rasterized": r["rasterized"], "poses": r["poses"],
             }
-    tol_floor = 0.02
+    # The control: the same program as the default, measured as if another configuration.
+    control = {m: rows[m].pop(CONTROL) for m in MODES}
+    # Times closer than this count as equal: at least 2%, or what the control
+    # differs from the default, or either configuration's spread.
+    tol_floor = max(0.02, max(abs(control[m]["ns_px"] / rows[m]["default"]["ns_px"] - 1) for m in MODES))
     fronts, dominated = {}, {}
     for m in MODES:
         pts = {name: (rows[m][name]["ns_px"], rows[m][name]["mean_abs"]) for name in measured}
@@ -363,6 +422,11 @@ def main():
         plot(m, rows[m], fronts[m], "default", png, os.path.join(args.build_root, "plot"), term)
         plots[m] = os.path.basename(png)
 
+    # Sources edited during the run would mix versions across configurations.
+    sources_changed = source_fingerprint() != fingerprint
+    if sources_changed:
+        log("report: WARNING: the sources changed during the run; the configurations may not be of the same code")
+
     golden = {}
     try:
         with open(os.path.join(ROOT, "tests", "data", "golden_hashes.txt")) as f:
@@ -372,8 +436,8 @@ def main():
     except (OSError, ValueError):
         pass
 
-    write_report(args, started, time.time() - t_start, t_built - t_start, points, measured, failed, rows, fronts,
-                 dominated, plots, bench, mcu, golden, load_before, load_after, tol_floor, term)
+    write_report(args, started, time.time() - t_start, t_built - t_start, points, measured, failed, rows, control, fronts,
+                 dominated, plots, bench, mcu, golden, load_before, load_after, tol_floor, term, sources_changed)
     log(f"wrote {os.path.relpath(args.out, ROOT)} and {', '.join(plots.values())} in {time.time() - t_start:.0f} s")
 
 
@@ -398,8 +462,8 @@ def versus(rows, name, ref="default"):
     return dt, er
 
 
-def write_report(args, started, elapsed, build_s, points, measured, failed, rows, fronts, dominated, plots, bench, mcu,
-                 golden, load_before, load_after, tol_floor, term):
+def write_report(args, started, elapsed, build_s, points, measured, failed, rows, control, fronts, dominated, plots,
+                 bench, mcu, golden, load_before, load_after, tol_floor, term, sources_changed):
     rev = git("rev-parse", "--short", "HEAD") or "unknown"
     dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
     d = rows["phong"]["default"]
@@ -411,6 +475,10 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
       f"{' with uncommitted changes' if dirty else ''}, in {elapsed / 60:.1f} min ({build_s / 60:.1f} min of builds). "
       "Do not edit: run the command again.")
     w("")
+    if sources_changed:
+        w("**Warning: sources of the core, host or tools changed while this report was being made, so its "
+          "configurations may not all be builds of the same code. Run the command again.**")
+        w("")
     w("## How it was measured")
     w("")
     w(f"- {len(measured)} configurations of the same code, each built in its own directory "
@@ -418,10 +486,18 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
       "(tools/report/sweep_point.cpp).")
     w(f"- Scene: the default bunny scene, 240x240, in {d['poses']} poses (the default, 7 more rotations of the bunny, "
       "3 light positions: those of tests/test_modes.cpp).")
-    w(f"- Speed: host CPU time (thread CPU clock) of clear + render() into an RGB565 target, median of {args.reps} "
-      f"frames per pose and mode, summed over the poses; {args.rounds} rounds over all configurations in turn, and "
-      "the figure is the median of the rounds. ns/px = that time / covered pixels (`RenderStats::shaded`, "
-      "fragments that passed the depth test, overdraw included); ns/frame = mean over the poses.")
+    w(f"- Speed: host CPU time (thread CPU clock) of clear + render() into an RGB565 target. Every configuration's "
+      f"program stays up, and in each of {args.rounds} rounds renders every pose in every mode once, the programs "
+      "taking turns in a shuffled order, so that other work on the machine spreads over all of them. Per pose and "
+      "mode the figure is the first quartile over the rounds (other work only adds time), summed over the poses: "
+      "ns/px = that sum / covered pixels (`RenderStats::shaded`, fragments that passed the depth test, overdraw "
+      "included), ns/frame = that sum / poses. Spread: the estimate from the odd rounds against the even ones.")
+    c = control["phong"]
+    w(f"- Control: a second process of the default program, timed as if it were another configuration: "
+      + ", ".join(f"{m} {fmt_ns(control[m]['ns_px'])} against {fmt_ns(rows[m]['default']['ns_px'])} ns/px "
+                  f"({(control[m]['ns_px'] / rows[m]['default']['ns_px'] - 1) * 100:+.1f}%)" for m in MODES)
+      + ". That difference is pure measurement noise; builds of other configurations can add a few percent of "
+      "code-placement effects on top.")
     w(f"- Host: {cpu_model()}, {os.cpu_count()} cores; load average {load_before[0]:.1f} before and "
       f"{load_after[0]:.1f} after the timing rounds (other work on the machine slows the wall clock, "
       "less the thread CPU time used here).")
@@ -430,8 +506,8 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
       "level (>1) and with none (exact); pixels covered by one image only are counted apart "
       "(coverage only-int / only-ref) and not in the errors.")
     w(f"- Pareto front: over (ns/px, mean |error|). A configuration dominates another if it is no slower and no less "
-      f"accurate and strictly better in one; times closer than the larger of the two configurations' round-to-round "
-      f"spread (at least {tol_floor * 100:.0f}%) count as equal.")
+      f"accurate and strictly better in one; times closer than {tol_floor * 100:.1f}% (2%, or the control's "
+      "largest difference if larger) or than either configuration's spread count as equal.")
     w("")
 
     # Default.
@@ -504,7 +580,7 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
     w("## Which knobs matter")
     w("")
     w("Per group, the range over its configurations of the change in phong ns/px and of the mean error "
-      "relative to the default (gouraud in brackets); a time change inside the measurement spread is noise.")
+      "relative to the default, for phong and gouraud; a time change inside the noise tolerance above is noise.")
     w("")
     groups = []
     for name, group, _, _ in points:

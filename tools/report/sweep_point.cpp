@@ -5,9 +5,12 @@
 // line per mode:
 //
 //   speed   host time per frame (clear + render, RGB565, 240x240) as the
-//           median over --reps frames of each pose, averaged over the poses,
-//           in thread CPU time (ns_frame) and wall-clock time (ns_frame_wall);
-//           ns_px = summed medians / summed covered pixels
+//           first quartile over --reps frames of each pose, averaged over the
+//           poses, in thread CPU time (ns_frame) and wall-clock time
+//           (ns_frame_wall); ns_px = summed quartiles / summed covered pixels
+//           (RenderStats::shaded). With --serve it prints the raw samples of
+//           one pass over every (pose, mode) per "time" line read on stdin
+//           instead, for tools/report/report.py to interleave configurations.
 //   error   against the double reference (host/reference.h), on the RGB888
 //           framebuffer (as tests/test_modes.cpp), pooled over every pose:
 //           max/mean abs error in 8-bit levels, PSNR, share > 1 level, share
@@ -19,7 +22,7 @@
 //           per-vertex lighting itself costs, with and without the integer
 //           arithmetic
 //
-// Usage: qraster_sweep_point --name NAME [--reps N] [--no-errors] [--no-timing] [--scene FILE]
+// Usage: qraster_sweep_point --name NAME [--reps N] [--no-errors] [--no-timing] [--serve] [--scene FILE]
 #include <time.h>
 
 #include <algorithm>
@@ -79,10 +82,14 @@ double thread_cpu_ns() {
     return ts.tv_sec * 1e9 + ts.tv_nsec;
 }
 
-double median(std::vector<double> v) {
+// The first quartile (linear interpolation between order statistics): on a
+// shared machine other work only ever adds time, so a low quantile of many
+// frames estimates the frame's own cost better than the mean or the median.
+double quartile1(std::vector<double> v) {
     std::sort(v.begin(), v.end());
-    const size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    const double pos = 0.25 * static_cast<double>(v.size() - 1);
+    const size_t i = static_cast<size_t>(pos);
+    return i + 1 < v.size() ? v[i] + (pos - static_cast<double>(i)) * (v[i + 1] - v[i]) : v[i];
 }
 
 // Images of every pose stacked vertically, so one compare_images pools them.
@@ -114,7 +121,7 @@ std::string stats_json(const ErrorStats& e) {
 struct Options {
     std::string name, scene = QR_DEFAULT_SCENE;
     int reps = 15;
-    bool errors = true, timing = true;
+    bool errors = true, timing = true, serve = false;
 };
 
 Options parse(int argc, char** argv) {
@@ -130,11 +137,44 @@ Options parse(int argc, char** argv) {
         else if (a == "--reps") o.reps = std::max(1, std::atoi(value().c_str()));
         else if (a == "--no-errors") o.errors = false;
         else if (a == "--no-timing") o.timing = false;
+        else if (a == "--serve") o.serve = true;
         else throw std::runtime_error("unknown option '" + a + "' (usage: qraster_sweep_point --name NAME [--reps N] "
-                                      "[--no-errors] [--no-timing] [--scene FILE])");
+                                      "[--no-errors] [--no-timing] [--serve] [--scene FILE])");
     }
     if (o.name.empty()) throw std::runtime_error("--name NAME is required");
     return o;
+}
+
+// The timed frames: every (pose, mode) once per pass, in thread CPU time and
+// wall-clock time (ns), indexed pose * 3 + mode.
+struct Timer {
+    std::vector<std::unique_ptr<bench::FrameRunner>>& runners;
+    std::vector<std::vector<double>> cpu, wall;
+
+    explicit Timer(std::vector<std::unique_ptr<bench::FrameRunner>>& r) : runners(r), cpu(r.size() * 3), wall(r.size() * 3) {}
+
+    void pass() {
+        for (size_t p = 0; p < runners.size(); ++p)
+            for (int m = 0; m < 3; ++m) {
+                const double c0 = thread_cpu_ns();
+                const auto w0 = std::chrono::steady_clock::now();
+                runners[p]->frame(shading_of(kModes[m]));
+                const auto w1 = std::chrono::steady_clock::now();
+                const double c1 = thread_cpu_ns();
+                cpu[p * 3 + m].push_back(c1 - c0);
+                wall[p * 3 + m].push_back(std::chrono::duration<double, std::nano>(w1 - w0).count());
+            }
+    }
+};
+
+std::string samples_json(const std::vector<std::vector<double>>& v, size_t from) {
+    std::string s = "[";
+    for (size_t k = 0; k < v.size(); ++k) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%s%.0f", k ? ", " : "", v[k][from]);
+        s += b;
+    }
+    return s + "]";
 }
 
 int run(const Options& o) {
@@ -149,11 +189,8 @@ int run(const Options& o) {
     }
     const size_t np = scenes.size();
 
-    // Speed: every (pose, mode) frame once per round, rounds interleaved so
-    // that a slow spell of the machine spreads over all of them.
     std::vector<std::unique_ptr<bench::FrameRunner>> runners;
     for (const auto& c : conv) runners.push_back(std::make_unique<bench::FrameRunner>(*c, kSize, kSize));
-    std::vector<std::vector<double>> cpu(np * 3), wall(np * 3);
     std::vector<RenderStats> stats(np * 3);
     uint64_t hash[3] = {0, 0, 0};  // of the default scene's frames (pose 0), as tests/test_modes.cpp's Golden test
     for (size_t p = 0; p < np; ++p)
@@ -161,18 +198,26 @@ int run(const Options& o) {
             stats[p * 3 + m] = runners[p]->frame(shading_of(kModes[m]));  // also the warm-up
             if (p == 0) hash[m] = fnv1a(runners[p]->color());
         }
+    Timer timer(runners);
+
+    if (o.serve) {
+        // For tools/report/report.py: one pass per "time" line on stdin, answered
+        // with the raw samples, so that the driver can interleave the passes of
+        // every configuration; "quit" or end of input stops.
+        std::printf("{\"ready\": \"%s\", \"poses\": %zu}\n", o.name.c_str(), np);
+        std::fflush(stdout);
+        char line[64];
+        while (std::fgets(line, sizeof line, stdin) && std::strncmp(line, "time", 4) == 0) {
+            timer.pass();
+            const size_t last = timer.cpu[0].size() - 1;
+            std::printf("{\"cpu\": %s, \"wall\": %s}\n", samples_json(timer.cpu, last).c_str(),
+                        samples_json(timer.wall, last).c_str());
+            std::fflush(stdout);
+        }
+        return 0;
+    }
     if (o.timing)
-        for (int r = 0; r < o.reps; ++r)
-            for (size_t p = 0; p < np; ++p)
-                for (int m = 0; m < 3; ++m) {
-                    const double c0 = thread_cpu_ns();
-                    const auto w0 = std::chrono::steady_clock::now();
-                    runners[p]->frame(shading_of(kModes[m]));
-                    const auto w1 = std::chrono::steady_clock::now();
-                    const double c1 = thread_cpu_ns();
-                    cpu[p * 3 + m].push_back(c1 - c0);
-                    wall[p * 3 + m].push_back(std::chrono::duration<double, std::nano>(w1 - w0).count());
-                }
+        for (int r = 0; r < o.reps; ++r) timer.pass();
 
     // Error: the RGB888 framebuffers against the reference, pooled over the poses.
     Stack test[3], ref[3];
@@ -194,7 +239,7 @@ int run(const Options& o) {
         long shaded = 0, rasterized = 0;
         for (size_t p = 0; p < np; ++p) {
             const size_t k = p * 3 + m;
-            if (o.timing) sum_cpu += median(cpu[k]), sum_wall += median(wall[k]);
+            if (o.timing) sum_cpu += quartile1(timer.cpu[k]), sum_wall += quartile1(timer.wall[k]);
             shaded += stats[k].shaded;
             rasterized += stats[k].rasterized;
         }

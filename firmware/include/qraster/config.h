@@ -61,7 +61,9 @@
 // Error bound of the generated pow table, in thousandths of an 8-bit level of
 // a full-scale specular term (host/pow_table_gen.h's make_pow_table default):
 // the generator picks the largest power-of-two step whose exhaustive error
-// over every Q20 input stays within it. Smaller bounds give larger tables.
+// over every Q20 input stays within it. Smaller bounds give larger tables;
+// methods 0 and 1 end their table where x^s falls below a quarter level, so
+// bounds below about 250 cannot be met (make_pow_table throws).
 #ifndef QR_POW_TABLE_ERROR_MILLI
 #define QR_POW_TABLE_ERROR_MILLI 450
 #endif
