@@ -5,8 +5,8 @@ qraster_sweep_point, and writes docs/report.md and docs/report_<mode>.png.
 Every figure in the report comes from this run. Run through tools/report.sh.
 
 Phases: build every point; errors (one run per point, deterministic);
-timing (every point's program stays up in --serve mode, plus a second
-process of the default as a control, and each of --rounds rounds asks each
+timing (every point's program stays up in --serve mode, plus three more
+processes of the default as controls, and each of --rounds rounds asks each
 of them in a shuffled order for one frame of every pose and mode, so that a
 busy spell of the machine spreads over all of them; a point's figure is the
 first quartile of its rounds per pose and mode); Google Benchmark and the
@@ -16,6 +16,7 @@ report.
 import argparse
 import datetime
 import json
+import math
 import os
 import platform
 import random
@@ -26,7 +27,9 @@ import time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 MODES = ["diffuse", "gouraud", "phong"]
-CONTROL = "default-control"  # a second process of the default build, timed like any configuration
+# More processes of the default build, timed like any configuration: what they
+# differ from the default is the noise of the method (process placement included).
+CONTROLS = ["default-control-1", "default-control-2", "default-control-3"]
 
 # name, group, defines, what the point changes (words only: figures come from the run).
 POINTS = [
@@ -173,19 +176,27 @@ def loadavg():
 
 # ---------------------------------------------------------------- Pareto front
 
+ERROR_TOL = 0.02  # mean errors within 2% of each other count as equal (a few pixels' worth of rounding luck)
+
+
+def equal_error(ea, eb):
+    return abs(ea - eb) <= ERROR_TOL * max(ea, eb)
+
+
 def front(points, tol_of):
-    """points: name -> (time, error). a dominates b if a is no slower (times
-    within the noise tolerance count as equal) and no less accurate, and
-    strictly better in one of the two (time beyond the tolerance)."""
+    """points: name -> (time, error). a dominates b if a is no slower and no
+    less accurate, and better in one of the two, where times within the noise
+    tolerance and mean errors within ERROR_TOL count as equal."""
     def dominates(a, b):
         ta, ea = points[a]
         tb, eb = points[b]
         tol = max(tol_of(a), tol_of(b))
         faster = ta < tb * (1 - tol)
         no_slower = ta <= tb * (1 + tol)
-        return no_slower and ea <= eb and (faster or ea < eb)
-    dominated_by = {b: [a for a in points if a != b and dominates(a, b)] for b in points}
-    return dominated_by
+        better = ea < eb and not equal_error(ea, eb)
+        no_worse = ea <= eb or equal_error(ea, eb)
+        return no_slower and no_worse and (faster or better)
+    return {b: sorted((a for a in points if a != b and dominates(a, b)), key=lambda a: points[a][0]) for b in points}
 
 
 # ---------------------------------------------------------------- formatting
@@ -195,7 +206,19 @@ def fmt_ns(v):
 
 
 def fmt_err(v):
-    return "%.4f" % v if v < 0.1 else "%.3f" % v
+    return "%#.3g" % v
+
+
+def fmt_rsqrt(v):
+    return "2^%.1f" % math.log2(v) if v > 0 else "0"
+
+
+def fmt_pow(r):
+    return "unused" if r["pow_method"] == 2 else str(r["pow_entries"])
+
+
+def pow_words(r):
+    return "none used" if r["pow_method"] == 2 else f"{r['pow_entries']} entries"
 
 
 def pct(v):
@@ -212,21 +235,30 @@ def gnuplot_terminal():
     return None
 
 
-def plot(mode, rows, fronts, default, out_png, work, term):
+def plot(mode, rows, fronts, default, out_png, work, term, tol):
     os.makedirs(work, exist_ok=True)
     dat = os.path.join(work, f"{mode}_points.dat")
     fr = os.path.join(work, f"{mode}_front.dat")
     de = os.path.join(work, f"{mode}_default.dat")
     floor = 1e-5  # log scale: a mean error of exactly 0 is drawn at the floor
+    d = rows[default]
+    # Points indistinguishable from the default (time within the tolerance, mean
+    # error within ERROR_TOL) sit on top of it: they are counted, not labelled.
+    same = [n for n, r in rows.items() if n != default and n not in fronts
+            and abs(r["ns_px"] / d["ns_px"] - 1) <= max(tol, r["spread"], d["spread"])
+            and equal_error(r["mean_abs"], d["mean_abs"])]
     with open(dat, "w") as f:
         for name, r in rows.items():
-            f.write(f"\"{name}\" {r['ns_px']:.4f} {max(r['mean_abs'], floor):.6g} {r['ns_px_min']:.4f} {r['ns_px_max']:.4f}\n")
+            label = "" if name in same or name == default or name in fronts else name  # front: labelled below
+            f.write(f"\"{label}\" {r['ns_px']:.4f} {max(r['mean_abs'], floor):.6g} {r['ns_px_min']:.4f} {r['ns_px_max']:.4f}\n")
     with open(fr, "w") as f:
         for name in sorted(fronts, key=lambda n: (rows[n]["ns_px"], rows[n]["mean_abs"])):
-            f.write(f"\"{name}\" {rows[name]['ns_px']:.4f} {max(rows[name]['mean_abs'], floor):.6g}\n")
+            label = "" if name == default else name  # the default has its own label
+            f.write(f"\"{label}\" {rows[name]['ns_px']:.4f} {max(rows[name]['mean_abs'], floor):.6g}\n")
+    errs = [max(r["mean_abs"], floor) for r in rows.values()]
     with open(de, "w") as f:
-        r = rows[default]
-        f.write(f"\"{default}\" {r['ns_px']:.4f} {max(r['mean_abs'], floor):.6g}\n")
+        label = default + (f" (+{len(same)} alike, unlabelled)" if same else "")
+        f.write(f"\"{label}\" {d['ns_px']:.4f} {max(d['mean_abs'], floor):.6g}\n")
     font = "Sans,10" if term == "pngcairo" else "10"
     script = f"""
 set terminal {term} size 1100,750 font "{font}"
@@ -235,14 +267,17 @@ set title "{mode}: host CPU time per covered pixel against mean error (sweep of 
 set xlabel "ns per covered pixel (host CPU time, first quartile of the rounds; bars: odd against even rounds)"
 set ylabel "mean |error| vs double reference (8-bit levels, log scale)"
 set logscale y
+set yrange [{min(errs) / 2:.6g}:{max(errs) * 3:.6g}]
 set grid
 set key top right
 set offsets graph 0.08, graph 0.12, graph 0.08, graph 0.08
 plot "{dat}" using 2:3:4:5 with xerrorbars pt 7 ps 1 lc rgb "#808080" title "configurations", \\
-     "{dat}" using 2:3:1 with labels left offset 0.6,0.5 font "{font}" tc rgb "#404040" notitle, \\
+     "{dat}" using 2:3:1 with labels left offset 0.6,0.6 font "{font}" tc rgb "#404040" notitle, \\
+     "{fr}" using 2:3:1 with labels left offset 0.8,-0.9 font "{font}" tc rgb "#1f5fbf" notitle, \\
      "{fr}" using 2:3 with steps lw 2 lc rgb "#1f5fbf" title "Pareto front", \\
      "{fr}" using 2:3 with points pt 6 ps 2 lw 2 lc rgb "#1f5fbf" notitle, \\
-     "{de}" using 2:3 with points pt 7 ps 2.2 lc rgb "#d62728" title "default"
+     "{de}" using 2:3 with points pt 7 ps 2.2 lc rgb "#d62728" title "default", \\
+     "{de}" using 2:3:1 with labels center offset 0,1.2 font "{font}" tc rgb "#d62728" notitle
 """
     gp = os.path.join(work, f"{mode}.gp")
     with open(gp, "w") as f:
@@ -315,15 +350,15 @@ def main():
             log(f"[{i}/{len(built)}] FAILED: {e}")
     measured = [b for b in built if b in results]
 
-    # 3. Timing: every configuration's program (and a second process of the
-    # default, the control) stays up; each round asks each of them, in a
+    # 3. Timing: every configuration's program (and three more processes of the
+    # default, the controls) stays up; each round asks each of them, in a
     # shuffled order, for one pass over every pose and mode, so whatever else
     # the machine does spreads over all of them.
     load_before = loadavg()
-    names = measured + [CONTROL]
+    names = measured + CONTROLS
     procs = {}
     for name in names:
-        exe = os.path.join(args.build_root, "default" if name == CONTROL else name, "tools", "qraster_sweep_point")
+        exe = os.path.join(args.build_root, "default" if name in CONTROLS else name, "tools", "qraster_sweep_point")
         procs[name] = subprocess.Popen([exe, "--name", name, "--serve", "--no-errors"], cwd=ROOT, stdin=subprocess.PIPE,
                                        stdout=subprocess.PIPE, text=True)
     for name in names:
@@ -388,7 +423,7 @@ def main():
 
     rows = {m: {} for m in MODES}
     for name in names:
-        src = "default" if name == CONTROL else name
+        src = "default" if name in CONTROLS else name
         for m in MODES:
             r = results[src][m]
             e = r["error"]
@@ -403,13 +438,14 @@ def main():
                 "only_test": e["only_test"], "only_ref": e["only_ref"], "covered": e["covered_both"],
                 "int_vs_phong": r["int_vs_phong"], "ref_vs_phong": r["ref_vs_phong"],
                 "pow_entries": r["pow_entries"], "pow_bytes": r["pow_bytes"], "pow_table_error": r["pow_table_error"],
+                "pow_method": r["defines"]["QR_POW_METHOD"], "rsqrt_error": r["rsqrt_rel_error"],
                 "hash": r["hash"], "shaded": r["shaded"], "rasterized": r["rasterized"], "poses": r["poses"],
             }
-    # The control: the same program as the default, measured as if another configuration.
-    control = {m: rows[m].pop(CONTROL) for m in MODES}
-    # Times closer than this count as equal: at least 2%, or what the control
+    # The controls: the same program as the default, measured as if other configurations.
+    control = {m: [rows[m].pop(c) for c in CONTROLS] for m in MODES}
+    # Times closer than this count as equal: at least 2%, or what a control
     # differs from the default, or either configuration's spread.
-    tol_floor = max(0.02, max(abs(control[m]["ns_px"] / rows[m]["default"]["ns_px"] - 1) for m in MODES))
+    tol_floor = max(0.02, max(abs(c["ns_px"] / rows[m]["default"]["ns_px"] - 1) for m in MODES for c in control[m]))
     fronts, dominated = {}, {}
     for m in MODES:
         pts = {name: (rows[m][name]["ns_px"], rows[m][name]["mean_abs"]) for name in measured}
@@ -419,7 +455,7 @@ def main():
     plots = {}
     for m in MODES:
         png = os.path.join(os.path.dirname(args.out), f"report_{m}.png")
-        plot(m, rows[m], fronts[m], "default", png, os.path.join(args.build_root, "plot"), term)
+        plot(m, rows[m], fronts[m], "default", png, os.path.join(args.build_root, "plot"), term, tol_floor)
         plots[m] = os.path.basename(png)
 
     # Sources edited during the run would mix versions across configurations.
@@ -436,6 +472,8 @@ def main():
     except (OSError, ValueError):
         pass
 
+    with open(os.path.join(args.build_root, "results.json"), "w") as f:  # the figures behind the report
+        json.dump({"rows": rows, "control": control, "fronts": fronts, "failed": failed}, f, indent=1)
     write_report(args, started, time.time() - t_start, t_built - t_start, points, measured, failed, rows, control, fronts,
                  dominated, plots, bench, mcu, golden, load_before, load_after, tol_floor, term, sources_changed)
     log(f"wrote {os.path.relpath(args.out, ROOT)} and {', '.join(plots.values())} in {time.time() - t_start:.0f} s")
@@ -492,12 +530,13 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
       "mode the figure is the first quartile over the rounds (other work only adds time), summed over the poses: "
       "ns/px = that sum / covered pixels (`RenderStats::shaded`, fragments that passed the depth test, overdraw "
       "included), ns/frame = that sum / poses. Spread: the estimate from the odd rounds against the even ones.")
-    c = control["phong"]
-    w(f"- Control: a second process of the default program, timed as if it were another configuration: "
-      + ", ".join(f"{m} {fmt_ns(control[m]['ns_px'])} against {fmt_ns(rows[m]['default']['ns_px'])} ns/px "
-                  f"({(control[m]['ns_px'] / rows[m]['default']['ns_px'] - 1) * 100:+.1f}%)" for m in MODES)
-      + ". That difference is pure measurement noise; builds of other configurations can add a few percent of "
-      "code-placement effects on top.")
+    w(f"- Controls: {len(CONTROLS)} more processes of the default program, timed as if they were other "
+      "configurations, against the default's " + "; ".join(
+          f"{m} {fmt_ns(rows[m]['default']['ns_px'])} ns/px: "
+          + ", ".join(f"{(c['ns_px'] / rows[m]['default']['ns_px'] - 1) * 100:+.1f}%" for c in control[m])
+          for m in MODES)
+      + ". Those differences are the method's noise (process placement included); builds of other "
+      "configurations can add code-placement effects on top.")
     w(f"- Host: {cpu_model()}, {os.cpu_count()} cores; load average {load_before[0]:.1f} before and "
       f"{load_after[0]:.1f} after the timing rounds (other work on the machine slows the wall clock, "
       "less the thread CPU time used here).")
@@ -506,8 +545,9 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
       "level (>1) and with none (exact); pixels covered by one image only are counted apart "
       "(coverage only-int / only-ref) and not in the errors.")
     w(f"- Pareto front: over (ns/px, mean |error|). A configuration dominates another if it is no slower and no less "
-      f"accurate and strictly better in one; times closer than {tol_floor * 100:.1f}% (2%, or the control's "
-      "largest difference if larger) or than either configuration's spread count as equal.")
+      f"accurate and better in one; times closer than {tol_floor * 100:.1f}% (2%, or the controls' "
+      "largest difference if larger) or than either configuration's spread count as equal, and so do mean errors "
+      f"within {ERROR_TOL * 100:.0f}% of each other.")
     w("")
 
     # Default.
@@ -523,7 +563,10 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
           f"{r['psnr']:.2f} | {pct(r['over1'])} | {pct(r['exact'])} | {r['only_test']}/{r['only_ref']} | {gh} |")
     w("")
     w(f"Pow table: {d['pow_entries']} entries ({d['pow_bytes']} bytes), exhaustive error {d['pow_table_error']:.3f} "
-      "levels. The golden hash is that of the default pose's RGB565 frame (tests/data/golden_hashes.txt).")
+      f"levels; rsqrt_q30's largest relative error {fmt_rsqrt(d['rsqrt_error'])} (dense sweep of its input). The "
+      "golden hash is that of the default pose's RGB565 frame (tests/data/golden_hashes.txt). In the tables below, "
+      "coverage = pixels covered by the integer image only / by the reference only, pow table = its entries, "
+      "rsqrt error = rsqrt_q30's largest relative error, front = on the Pareto front of that mode.")
     w("")
 
     # Sweep tables.
@@ -531,8 +574,8 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
         w(f"## Sweep: {m}")
         w("")
         w("| configuration | changes | ns/frame | ns/px | spread | vs default | max | mean | mean vs default | PSNR dB | >1 | "
-          "exact | coverage | pow table | front |")
-        w("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+          "exact | coverage | pow table | rsqrt error | front |")
+        w("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
         for name in measured:
             r = rows[m][name]
             dt, er = versus(rows[m], name)
@@ -540,11 +583,11 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
             noise = abs(dt) <= 100 * max(tol_floor, r["spread"], rows[m]["default"]["spread"])
             w(f"| {name} | `{changed(name)}` | {r['ns_frame']:.0f} | {fmt_ns(r['ns_px'])} | {r['spread'] * 100:.1f}% | "
               f"{dt:+.1f}%{' (noise)' if noise and name != 'default' else ''} | {r['max_abs']} | {fmt_err(r['mean_abs'])} | x{er:.2f} | {r['psnr']:.2f} | {pct(r['over1'])} | "
-              f"{pct(r['exact'])} | {r['only_test']}/{r['only_ref']} | {r['pow_entries']} | {on} |")
+              f"{pct(r['exact'])} | {r['only_test']}/{r['only_ref']} | {fmt_pow(r)} | {fmt_rsqrt(r['rsqrt_error'])} | {on} |")
         w("")
         w(f"![{m}: speed against error]({plots[m]})")
         w("")
-        w(front_text(m, rows[m], fronts[m], dominated[m]))
+        w(front_text(m, rows[m], fronts[m], dominated[m], tol_floor))
         w("")
     if failed:
         w("### Configurations that did not build or run")
@@ -670,7 +713,7 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
         f.write("\n".join(L))
 
 
-def front_text(mode, rows, fr, dom):
+def front_text(mode, rows, fr, dom, tol_floor):
     d = rows["default"]
     s = []
     on = sorted(fr, key=lambda n: rows[n]["ns_px"])
@@ -684,9 +727,17 @@ def front_text(mode, rows, fr, dom):
         for n in dom["default"]:
             r = rows[n]
             dt = (r["ns_px"] / d["ns_px"] - 1) * 100
-            parts.append(f"{n} (`{changed(n)}`: {fmt_ns(r['ns_px'])} ns/px, {dt:+.1f}%; mean {fmt_err(r['mean_abs'])} "
-                         f"against {fmt_err(d['mean_abs'])}; max {r['max_abs']} against {d['max_abs']}; "
-                         f"pow table {r['pow_entries']} entries against {d['pow_entries']}) — {described(n)}")
+            extra = ""
+            if fmt_pow(r) != fmt_pow(d):
+                extra += f"; pow table {pow_words(r)} against {pow_words(d)}"
+            if fmt_rsqrt(r["rsqrt_error"]) != fmt_rsqrt(d["rsqrt_error"]):
+                extra += f"; rsqrt relative error {fmt_rsqrt(r['rsqrt_error'])} against {fmt_rsqrt(d['rsqrt_error'])}"
+            tol = max(tol_floor, r["spread"], d["spread"])
+            how = ("faster" if r["ns_px"] < d["ns_px"] * (1 - tol) else "as fast within the noise") + " and " + (
+                "as accurate within the error tolerance" if equal_error(r["mean_abs"], d["mean_abs"]) else "more accurate")
+            parts.append(f"{n}, {how} (`{changed(n)}`: {fmt_ns(r['ns_px'])} ns/px, {dt:+.1f}%; mean {fmt_err(r['mean_abs'])} "
+                         f"against {fmt_err(d['mean_abs'])}; max {r['max_abs']} against {d['max_abs']}{extra}) — "
+                         f"{described(n)}")
         s.append(f"**The default is not on the front** ({mode}); it is dominated by: " + "; ".join(parts) + ".")
     return "\n\n".join(s)
 

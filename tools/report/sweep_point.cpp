@@ -16,6 +16,8 @@
 //           max/mean abs error in 8-bit levels, PSNR, share > 1 level, share
 //           exact, and the pixels covered by only one of the two images
 //   hash    FNV-1a of the default scene's RGB565 frame (tests/data/golden_hashes.txt)
+//   tables  the pow table's size and exhaustive error, rsqrt_q30's largest
+//           relative error (a dense sweep of its input)
 //   int_vs_phong, ref_vs_phong
 //           each mode against the per-fragment (phong) reference: the integer
 //           image, and the double reference of the same mode, i.e. what
@@ -34,10 +36,13 @@
 #include <string>
 #include <vector>
 
+#include <cmath>
+
 #include "convert.h"
 #include "frame_runner.h"
 #include "gltf_scene.h"
 #include "metrics.h"
+#include "qraster/fixmath.h"
 #include "reference.h"
 #include "simulate.h"
 
@@ -100,6 +105,20 @@ struct Stack {
         covered.insert(covered.end(), c.begin(), c.end());
     }
 };
+
+// Largest relative error of rsqrt_q30 (this build's QR_RSQRT_* switches)
+// over every 4099th input of [2^30, 2^32) and the last one.
+double rsqrt_max_rel_error() {
+    double worst = 0;
+    auto check = [&](uint64_t x) {
+        const double exact = 1.0 / std::sqrt(static_cast<double>(x) / 4294967296.0);
+        const double got = rsqrt_q30(static_cast<uint32_t>(x)) / 1073741824.0;
+        worst = std::max(worst, std::fabs(got - exact) / exact);
+    };
+    for (uint64_t x = 1ull << 30; x < (1ull << 32); x += 4099) check(x);
+    check(0xFFFFFFFFull);
+    return worst;
+}
 
 // FNV-1a over the RGB565 framebuffer, little-endian bytes.
 uint64_t fnv1a(const std::vector<uint16_t>& px) {
@@ -234,6 +253,7 @@ int run(const Options& o) {
     const int h = kSize * static_cast<int>(np);
 
     const PowTableData& pow = conv[0]->pow;
+    const double rsqrt_error = rsqrt_max_rel_error();
     for (int m = 0; m < 3; ++m) {
         double sum_cpu = 0, sum_wall = 0;
         long shaded = 0, rasterized = 0;
@@ -248,11 +268,13 @@ int run(const Options& o) {
         std::snprintf(b, sizeof b,
                       ", \"defines\": {\"QR_POW_METHOD\": %d, \"QR_POW_TABLE_ERROR_MILLI\": %d, \"QR_RSQRT_TABLE_BITS\": %d, "
                       "\"QR_RSQRT_NEWTON\": %d, \"QR_RSQRT_32BIT\": %d, \"QR_UNIT_FRAC\": %d, \"QR_SUBPIXEL_BITS\": %d, "
-                      "\"QR_DEPTH_BITS\": %d}, \"pow_entries\": %zu, \"pow_bytes\": %zu, \"pow_table_error\": %.4f"
+                      "\"QR_DEPTH_BITS\": %d}, \"pow_entries\": %zu, \"pow_bytes\": %zu, \"pow_table_error\": %.4f, "
+                      "\"rsqrt_rel_error\": %.4g"
                       ", \"poses\": %zu, \"reps\": %d, \"shaded\": %ld, \"rasterized\": %ld, \"hash\": \"%016llx\"",
                       QR_POW_METHOD, QR_POW_TABLE_ERROR_MILLI, QR_RSQRT_TABLE_BITS, QR_RSQRT_NEWTON, QR_RSQRT_32BIT,
                       QR_UNIT_FRAC, QR_SUBPIXEL_BITS, QR_DEPTH_BITS, pow.values.size(),
-                      pow.values.size() * sizeof(pow.values[0]), pow.max_error_levels, np, o.timing ? o.reps : 0, shaded,
+                      pow.values.size() * sizeof(pow.values[0]), pow.max_error_levels, rsqrt_error, np,
+                      o.timing ? o.reps : 0, shaded,
                       rasterized, static_cast<unsigned long long>(hash[m]));
         line += b;
         if (o.timing) {
