@@ -5,11 +5,11 @@ qraster_sweep_point, and writes docs/report.md and docs/report_<mode>.png.
 Every figure in the report comes from this run. Run through tools/report.sh.
 
 Phases: build every point; errors (one run per point, deterministic);
-timing (every point's program stays up in --serve mode, plus three more
-processes of the default as controls, and each of --rounds rounds asks each
-of them in a shuffled order for one frame of every pose and mode, so that a
-busy spell of the machine spreads over all of them; a point's figure is the
-first quartile of its rounds per pose and mode); Google Benchmark and the
+timing (--procs processes of every point's program stay up in --serve mode,
+pinned to one CPU, and each of --rounds rounds asks each of them in a
+shuffled order for one frame of every pose and mode, so that a busy spell
+of the machine spreads over all of them; a process's figure is the first
+quartile of its rounds per pose and mode, a point's the fastest process); Google Benchmark and the
 per-stage split of the default build; tools/bench_mcu.sh if present; the
 report.
 """
@@ -27,9 +27,6 @@ import time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 MODES = ["diffuse", "gouraud", "phong"]
-# More processes of the default build, timed like any configuration: what they
-# differ from the default is the noise of the method (process placement included).
-CONTROLS = ["default-control-1", "default-control-2", "default-control-3"]
 
 # name, group, defines, what the point changes (words only: figures come from the run).
 POINTS = [
@@ -123,6 +120,12 @@ def sweep_point(name, args, extra):
         raise RuntimeError(f"{exe}: exit {out.returncode}: {out.stderr.strip()}")
     rows = [json.loads(line) for line in out.stdout.splitlines() if line.strip()]
     return {r["mode"]: r for r in rows}
+
+
+def median(v):
+    s = sorted(v)
+    n = len(s)
+    return s[n // 2] if n % 2 else 0.5 * (s[n // 2 - 1] + s[n // 2])
 
 
 def quartile1(v):
@@ -241,6 +244,7 @@ def plot(mode, rows, fronts, default, out_png, work, term, tol):
     fr = os.path.join(work, f"{mode}_front.dat")
     de = os.path.join(work, f"{mode}_default.dat")
     floor = 1e-5  # log scale: a mean error of exactly 0 is drawn at the floor
+    font = "Sans,10" if term == "pngcairo" else "10"
     d = rows[default]
     # Points indistinguishable from the default (time within the tolerance, mean
     # error within ERROR_TOL) sit on top of it: they are counted, not labelled.
@@ -256,25 +260,39 @@ def plot(mode, rows, fronts, default, out_png, work, term, tol):
             label = "" if name == default else name  # the default has its own label
             f.write(f"\"{label}\" {rows[name]['ns_px']:.4f} {max(rows[name]['mean_abs'], floor):.6g}\n")
     errs = [max(r["mean_abs"], floor) for r in rows.values()]
+    # Front labels on three staggered lines below their points, so that
+    # neighbours on the front do not print over each other.
+    front_sorted = sorted(fronts, key=lambda n: (rows[n]["ns_px"], rows[n]["mean_abs"]))
+    frl = []
+    for j in range(3):
+        path = os.path.join(work, f"{mode}_front_labels{j}.dat")
+        with open(path, "w") as f:
+            for i, name in enumerate(front_sorted):
+                if i % 3 == j and name != default:
+                    f.write(f"\"{name}\" {rows[name]['ns_px']:.4f} {max(rows[name]['mean_abs'], floor):.6g}\n")
+        frl.append(f'     "{path}" using 2:3:1 with labels left offset 0.8,{-0.9 - 1.0 * j:.1f} font "{font}" '
+                   f'tc rgb "#1f5fbf" notitle, \\\n')
+    # At least +-10% around the default on the time axis, so that noise-sized
+    # differences do not fill the whole plot.
+    ts = [r["ns_px_min"] for r in rows.values()] + [r["ns_px_max"] for r in rows.values()]
+    x0, x1 = min(min(ts), 0.9 * d["ns_px"]), max(max(ts), 1.1 * d["ns_px"])
     with open(de, "w") as f:
         label = default + (f" (+{len(same)} alike, unlabelled)" if same else "")
         f.write(f"\"{label}\" {d['ns_px']:.4f} {max(d['mean_abs'], floor):.6g}\n")
-    font = "Sans,10" if term == "pngcairo" else "10"
     script = f"""
 set terminal {term} size 1100,750 font "{font}"
 set output "{out_png}"
 set title "{mode}: host CPU time per covered pixel against mean error (sweep of tools/report.sh)"
-set xlabel "ns per covered pixel (host CPU time, first quartile of the rounds; bars: odd against even rounds)"
+set xlabel "ns per covered pixel (host CPU time; point: fastest process, bar: to the slowest)"
 set ylabel "mean |error| vs double reference (8-bit levels, log scale)"
 set logscale y
 set yrange [{min(errs) / 2:.6g}:{max(errs) * 3:.6g}]
+set xrange [{x0 - 0.03 * (x1 - x0):.4f}:{x1 + 0.03 * (x1 - x0):.4f}]
 set grid
 set key top right
-set offsets graph 0.08, graph 0.12, graph 0.08, graph 0.08
 plot "{dat}" using 2:3:4:5 with xerrorbars pt 7 ps 1 lc rgb "#808080" title "configurations", \\
      "{dat}" using 2:3:1 with labels left offset 0.6,0.6 font "{font}" tc rgb "#404040" notitle, \\
-     "{fr}" using 2:3:1 with labels left offset 0.8,-0.9 font "{font}" tc rgb "#1f5fbf" notitle, \\
-     "{fr}" using 2:3 with steps lw 2 lc rgb "#1f5fbf" title "Pareto front", \\
+{"".join(frl)}     "{fr}" using 2:3 with steps lw 2 lc rgb "#1f5fbf" title "Pareto front", \\
      "{fr}" using 2:3 with points pt 6 ps 2 lw 2 lc rgb "#1f5fbf" notitle, \\
      "{de}" using 2:3 with points pt 7 ps 2.2 lc rgb "#d62728" title "default", \\
      "{de}" using 2:3:1 with labels center offset 0,1.2 font "{font}" tc rgb "#d62728" notitle
@@ -292,8 +310,9 @@ plot "{dat}" using 2:3:4:5 with xerrorbars pt 7 ps 1 lc rgb "#808080" title "con
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--jobs", type=int, default=2, help="parallel compile jobs per point (default 2)")
-    ap.add_argument("--rounds", type=int, default=60,
-                    help="timing rounds; each renders every pose and mode once per configuration (default 60)")
+    ap.add_argument("--rounds", type=int, default=40,
+                    help="timing rounds; each renders every pose and mode once per process (default 40)")
+    ap.add_argument("--procs", type=int, default=2, help="timing processes per configuration (default 2)")
     ap.add_argument("--only", help="comma-separated point names (default: all; 'default' is always added)")
     ap.add_argument("--no-mcu", action="store_true", help="skip tools/bench_mcu.sh")
     ap.add_argument("--mcu-timeout", type=int, default=600, help="seconds for tools/bench_mcu.sh (default 600)")
@@ -350,33 +369,36 @@ def main():
             log(f"[{i}/{len(built)}] FAILED: {e}")
     measured = [b for b in built if b in results]
 
-    # 3. Timing: every configuration's program (and three more processes of the
-    # default, the controls) stays up; each round asks each of them, in a
-    # shuffled order, for one pass over every pose and mode, so whatever else
-    # the machine does spreads over all of them.
+    # 3. Timing: --procs processes of every configuration's program stay up,
+    # all on one CPU (so none of them gets a quieter or busier core than the
+    # others); each round asks each of them, in a shuffled order, for one pass
+    # over every pose and mode, so whatever else the machine does spreads
+    # over all of them.
     load_before = loadavg()
-    names = measured + CONTROLS
+    cpu = max(os.sched_getaffinity(0))
+    keys = [(name, k) for name in measured for k in range(args.procs)]
     procs = {}
-    for name in names:
-        exe = os.path.join(args.build_root, "default" if name in CONTROLS else name, "tools", "qraster_sweep_point")
-        procs[name] = subprocess.Popen([exe, "--name", name, "--serve", "--no-errors"], cwd=ROOT, stdin=subprocess.PIPE,
-                                       stdout=subprocess.PIPE, text=True)
-    for name in names:
-        line = procs[name].stdout.readline()
+    for name, k in keys:
+        exe = os.path.join(args.build_root, name, "tools", "qraster_sweep_point")
+        procs[(name, k)] = subprocess.Popen([exe, "--name", name, "--serve", "--no-errors"], cwd=ROOT,
+                                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
+                                            preexec_fn=lambda: os.sched_setaffinity(0, {cpu}))
+    for key in keys:
+        line = procs[key].stdout.readline()
         if not line or "ready" not in json.loads(line):
-            sys.exit(f"report: {name}: the timing server did not start")
-    samples = {name: [] for name in names}  # per round: cpu ns per (pose, mode)
+            sys.exit(f"report: {key[0]}: the timing server did not start")
+    samples = {key: [] for key in keys}  # per round: cpu ns per (pose, mode)
     rng = random.Random(1)
     for r in range(1, args.rounds + 1):
         if r == 1 or r % 10 == 0 or r == args.rounds:
-            log(f"timing round {r}/{args.rounds} ({len(names)} processes) ...")
-        order = names[:]
+            log(f"timing round {r}/{args.rounds} ({len(keys)} processes on CPU {cpu}) ...")
+        order = keys[:]
         rng.shuffle(order)
-        for name in order:
-            p = procs[name]
+        for key in order:
+            p = procs[key]
             p.stdin.write("time\n")
             p.stdin.flush()
-            samples[name].append(json.loads(p.stdout.readline())["cpu"])
+            samples[key].append(json.loads(p.stdout.readline())["cpu"])
     for p in procs.values():
         p.stdin.write("quit\n")
         p.stdin.flush()
@@ -413,26 +435,26 @@ def main():
         except subprocess.TimeoutExpired:
             mcu = ("failed", f"timed out after {args.mcu_timeout} s")
 
-    # 6. Aggregate: per (pose, mode) the first quartile over the rounds (other
-    # work on the machine only adds time), summed over the poses; the spread
-    # compares the estimate from the odd rounds with that from the even ones.
-    def estimate(name, mode, rounds):
+    # 6. Aggregate: per process, (pose, mode) the first quartile over the
+    # rounds (other work on the machine only adds time), summed over the
+    # poses; per configuration the fastest of its processes, and as spread
+    # how much its slowest process differs from that.
+    def estimate(key, mode):
         k = MODES.index(mode)
-        poses = len(rounds[0]) // 3
-        return sum(quartile1([rr[p * 3 + k] for rr in rounds]) for p in range(poses))
+        rounds = samples[key]
+        return sum(quartile1([rr[p * 3 + k] for rr in rounds]) for p in range(len(rounds[0]) // 3))
 
     rows = {m: {} for m in MODES}
-    for name in names:
-        src = "default" if name in CONTROLS else name
+    for name in measured:
         for m in MODES:
-            r = results[src][m]
+            r = results[name][m]
             e = r["error"]
-            total = estimate(name, m, samples[name])
-            halves = [estimate(name, m, samples[name][0::2]), estimate(name, m, samples[name][1::2])]
+            per_proc = [estimate((name, k), m) for k in range(args.procs)]
+            total = min(per_proc)
             rows[m][name] = {
                 "ns_px": total / r["shaded"], "ns_frame": total / r["poses"],
-                "spread": abs(halves[0] - halves[1]) / total,
-                "ns_px_min": min(halves) / r["shaded"], "ns_px_max": max(halves) / r["shaded"],
+                "spread": (max(per_proc) - total) / total,
+                "ns_px_min": min(per_proc) / r["shaded"], "ns_px_max": max(per_proc) / r["shaded"],
                 "max_abs": e["max_abs"], "mean_abs": e["mean_abs"], "psnr": e["psnr_db"],
                 "over1": e["share_over1"], "exact": e["share_exact"],
                 "only_test": e["only_test"], "only_ref": e["only_ref"], "covered": e["covered_both"],
@@ -441,11 +463,13 @@ def main():
                 "pow_method": r["defines"]["QR_POW_METHOD"], "rsqrt_error": r["rsqrt_rel_error"],
                 "hash": r["hash"], "shaded": r["shaded"], "rasterized": r["rasterized"], "poses": r["poses"],
             }
-    # The controls: the same program as the default, measured as if other configurations.
-    control = {m: [rows[m].pop(c) for c in CONTROLS] for m in MODES}
-    # Times closer than this count as equal: at least 2%, or what a control
-    # differs from the default, or either configuration's spread.
-    tol_floor = max(0.02, max(abs(c["ns_px"] / rows[m]["default"]["ns_px"] - 1) for m in MODES for c in control[m]))
+    # Times closer than this count as equal: at least 2%, or twice the median
+    # spread (process to process) over every configuration and mode; a pair
+    # also counts as equal within either configuration's own spread.
+    spreads = sorted(rows[m][n]["spread"] for m in MODES for n in measured)
+    noise = {"median": median(spreads), "max": spreads[-1],
+             "max_at": max(((rows[m][n]["spread"], f"{n} {m}") for m in MODES for n in measured))[1]}
+    tol_floor = max(0.02, 2 * noise["median"])
     fronts, dominated = {}, {}
     for m in MODES:
         pts = {name: (rows[m][name]["ns_px"], rows[m][name]["mean_abs"]) for name in measured}
@@ -473,8 +497,8 @@ def main():
         pass
 
     with open(os.path.join(args.build_root, "results.json"), "w") as f:  # the figures behind the report
-        json.dump({"rows": rows, "control": control, "fronts": fronts, "failed": failed}, f, indent=1)
-    write_report(args, started, time.time() - t_start, t_built - t_start, points, measured, failed, rows, control, fronts,
+        json.dump({"rows": rows, "noise": noise, "fronts": fronts, "failed": failed}, f, indent=1)
+    write_report(args, started, time.time() - t_start, t_built - t_start, points, measured, failed, rows, noise, fronts,
                  dominated, plots, bench, mcu, golden, load_before, load_after, tol_floor, term, sources_changed)
     log(f"wrote {os.path.relpath(args.out, ROOT)} and {', '.join(plots.values())} in {time.time() - t_start:.0f} s")
 
@@ -500,7 +524,7 @@ def versus(rows, name, ref="default"):
     return dt, er
 
 
-def write_report(args, started, elapsed, build_s, points, measured, failed, rows, control, fronts, dominated, plots,
+def write_report(args, started, elapsed, build_s, points, measured, failed, rows, noise, fronts, dominated, plots,
                  bench, mcu, golden, load_before, load_after, tol_floor, term, sources_changed):
     rev = git("rev-parse", "--short", "HEAD") or "unknown"
     dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
@@ -524,19 +548,17 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
       "(tools/report/sweep_point.cpp).")
     w(f"- Scene: the default bunny scene, 240x240, in {d['poses']} poses (the default, 7 more rotations of the bunny, "
       "3 light positions: those of tests/test_modes.cpp).")
-    w(f"- Speed: host CPU time (thread CPU clock) of clear + render() into an RGB565 target. Every configuration's "
-      f"program stays up, and in each of {args.rounds} rounds renders every pose in every mode once, the programs "
-      "taking turns in a shuffled order, so that other work on the machine spreads over all of them. Per pose and "
-      "mode the figure is the first quartile over the rounds (other work only adds time), summed over the poses: "
-      "ns/px = that sum / covered pixels (`RenderStats::shaded`, fragments that passed the depth test, overdraw "
-      "included), ns/frame = that sum / poses. Spread: the estimate from the odd rounds against the even ones.")
-    w(f"- Controls: {len(CONTROLS)} more processes of the default program, timed as if they were other "
-      "configurations, against the default's " + "; ".join(
-          f"{m} {fmt_ns(rows[m]['default']['ns_px'])} ns/px: "
-          + ", ".join(f"{(c['ns_px'] / rows[m]['default']['ns_px'] - 1) * 100:+.1f}%" for c in control[m])
-          for m in MODES)
-      + ". Those differences are the method's noise (process placement included); builds of other "
-      "configurations can add code-placement effects on top.")
+    w(f"- Speed: host CPU time (thread CPU clock) of clear + render() into an RGB565 target. {args.procs} processes "
+      f"of every configuration's program stay up, all on one CPU, and in each of {args.rounds} rounds each of them "
+      "renders every pose in every mode once, taking turns in a shuffled order, so that other work on the machine "
+      "spreads over all of them. Per process, pose and mode the figure is the first quartile over the rounds (other "
+      "work only adds time), summed over the poses; per configuration, the fastest of its processes: ns/px = that "
+      "sum / covered pixels (`RenderStats::shaded`, fragments that passed the depth test, overdraw included), "
+      "ns/frame = that sum / poses.")
+    w(f"- Noise: spread = how much a configuration's slowest process differs from its fastest (the same program: "
+      f"process placement and the machine's other work); median {noise['median'] * 100:.1f}%, largest "
+      f"{noise['max'] * 100:.1f}% ({noise['max_at']}). Builds of different configurations can add code-placement "
+      "effects on top.")
     w(f"- Host: {cpu_model()}, {os.cpu_count()} cores; load average {load_before[0]:.1f} before and "
       f"{load_after[0]:.1f} after the timing rounds (other work on the machine slows the wall clock, "
       "less the thread CPU time used here).")
@@ -545,8 +567,8 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
       "level (>1) and with none (exact); pixels covered by one image only are counted apart "
       "(coverage only-int / only-ref) and not in the errors.")
     w(f"- Pareto front: over (ns/px, mean |error|). A configuration dominates another if it is no slower and no less "
-      f"accurate and better in one; times closer than {tol_floor * 100:.1f}% (2%, or the controls' "
-      "largest difference if larger) or than either configuration's spread count as equal, and so do mean errors "
+      f"accurate and better in one; times closer than {tol_floor * 100:.1f}% (2%, or twice the median spread if "
+      "larger) or than either configuration's spread count as equal, and so do mean errors "
       f"within {ERROR_TOL * 100:.0f}% of each other.")
     w("")
 
