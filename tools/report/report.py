@@ -287,7 +287,7 @@ set xlabel "ns per covered pixel (host CPU time; point: fastest process, bar: to
 set ylabel "mean |error| vs double reference (8-bit levels, log scale)"
 set logscale y
 set yrange [{min(errs) / 2:.6g}:{max(errs) * 3:.6g}]
-set xrange [{x0 - 0.03 * (x1 - x0):.4f}:{x1 + 0.03 * (x1 - x0):.4f}]
+set xrange [{x0 - 0.03 * (x1 - x0):.4f}:{x1 + 0.10 * (x1 - x0):.4f}]
 set grid
 set key top right
 plot "{dat}" using 2:3:4:5 with xerrorbars pt 7 ps 1 lc rgb "#808080" title "configurations", \\
