@@ -3,12 +3,15 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
+
+#include "scene.h"
 
 namespace qr::test {
 
@@ -144,5 +147,15 @@ inline Gltf triangle_scene() {
 }
 
 // ------------------------------------------------------------ checks
+
+inline bool has_notice(const qr::host::Scene& s, const std::string& text) {
+    return std::find(s.notices.begin(), s.notices.end(), text) != s.notices.end();
+}
+
+inline std::string all_notices(const qr::host::Scene& s) {
+    std::string out;
+    for (const auto& n : s.notices) out += "\n  " + n;
+    return out;
+}
 
 }  // namespace qr::test

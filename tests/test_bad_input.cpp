@@ -77,16 +77,6 @@ std::string convert_error(const Scene& s) {
     return "(converted without error)";
 }
 
-bool has_notice(const Scene& s, const std::string& text) {
-    return std::find(s.notices.begin(), s.notices.end(), text) != s.notices.end();
-}
-
-std::string all_notices(const Scene& s) {
-    std::string out;
-    for (const auto& n : s.notices) out += "\n  " + n;
-    return out;
-}
-
 long covered(const qr::host::SimFrame& f) { return std::count(f.covered.begin(), f.covered.end(), 1); }
 
 qr::host::SimFrame render(const Scene& s, int size = 64) {

@@ -52,16 +52,6 @@ std::string error_of(const std::string& path) {
     return "(loaded without error)";
 }
 
-bool has_notice(const Scene& s, const std::string& text) {
-    return std::find(s.notices.begin(), s.notices.end(), text) != s.notices.end();
-}
-
-std::string all_notices(const Scene& s) {
-    std::string out;
-    for (const auto& n : s.notices) out += "\n  " + n;
-    return out;
-}
-
 void expect_near(glm::dvec3 a, glm::dvec3 b, double tol = 1e-12) {
     EXPECT_NEAR(a.x, b.x, tol);
     EXPECT_NEAR(a.y, b.y, tol);
