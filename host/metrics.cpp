@@ -55,6 +55,8 @@ ErrorStats compare_images(int width, int height,
         over1 += m > 1;
         exact += m == 0;
     }
+    s.sum_abs = sum_abs;
+    s.sum_sq = sum_sq;
     if (s.covered_both > 0) {
         const double samples = 3.0 * double(s.covered_both);
         s.mean_abs = double(sum_abs) / samples;

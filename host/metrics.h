@@ -18,6 +18,8 @@ struct ErrorStats {
     double psnr_db = 99.0;     // 10*log10(255^2 / MSE) over the same samples; 99.0 if MSE == 0
     double share_over1 = 0.0;  // share (0..1) of covered_both pixels whose max channel error > 1
     double share_exact = 0.0;  // share (0..1) of covered_both pixels with all channels equal
+    long long sum_abs = 0;     // sum of |test - ref| over those samples (mean_abs's numerator)
+    long long sum_sq = 0;      // sum of (test - ref)^2 (the MSE's numerator)
 };
 // With covered_both == 0 the errors and shares are 0 and psnr_db is 99.0.
 

@@ -1,5 +1,6 @@
 #include "pow_table_gen.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -10,7 +11,12 @@ namespace {
 constexpr double kOne = static_cast<double>(kPowOne);
 static_assert(QR_POW_TABLE_ERROR_MILLI > 0, "QR_POW_TABLE_ERROR_MILLI must be positive (config.h)");
 
-PowTableData build(double s, int step_shift) {
+// Methods 0 and 1 end their table where x^s falls below this many levels and
+// return 0 beyond: half the error bound (at most a quarter level), so the
+// cut-off alone never uses up the bound.
+double cutoff_levels(double max_error_levels) { return std::min(0.25, max_error_levels / 2); }
+
+PowTableData build(double s, int step_shift, double cutoff) {
     PowTableData t;
     t.step_shift = static_cast<uint8_t>(step_shift);
     t.exponent = static_cast<uint16_t>(std::lround(s));
@@ -21,12 +27,12 @@ PowTableData build(double s, int step_shift) {
     if (count > 65535) throw std::runtime_error("pow table: too many entries for the error bound");
     for (int i = 0; i < count; ++i) t.values.push_back(static_cast<uint32_t>(std::lround(std::pow(i * step, s) * 65536.0)));
 #else
-    // Entries until x^s is below a quarter level, plus one zero-ish end point.
+    // Entries until x^s is below the cut-off, plus one zero-ish end point.
     for (int i = 0;; ++i) {
         const double u = i * step;
         const double v = u >= 1.0 ? 0.0 : std::pow(1.0 - u, s);
         t.values.push_back(static_cast<uint32_t>(std::lround(v * 65536.0)));
-        if (v * 255.0 < 0.25 || u >= 1.0) break;
+        if (v * 255.0 < cutoff || u >= 1.0) break;
         if (t.values.size() > 65535) throw std::runtime_error("pow table: exponent too large");
     }
     t.values.push_back(0);  // the last interval interpolates towards 0
@@ -55,7 +61,7 @@ PowTableData make_pow_table(double s, double max_error_levels) {
     int shift = static_cast<int>(std::floor(std::log2(h * kOne))) + 1;
     if (shift > 19) shift = 19;
     for (; shift >= 1; --shift) {
-        PowTableData t = build(s, shift);
+        PowTableData t = build(s, shift, cutoff_levels(max_error_levels));
         t.max_error_levels = pow_table_max_error(t.view(), s);
         if (t.max_error_levels <= max_error_levels) return t;
     }

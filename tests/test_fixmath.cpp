@@ -39,6 +39,20 @@ TEST(ColourStore, Rgb565IsTheRoundedRgb888Value) {
     }
 }
 
+// The relative error rsqrt_q30 may have in this configuration (config.h),
+// from its construction rather than from a measurement: the seed table's
+// entries are within 2^-bits of 1/sqrt(x) over their interval, and a Newton
+// step maps a relative error e to at most 1.5 e^2 (it never overshoots). The
+// 32-bit steps cut their operands to 16 bits, which holds them near 2^-14
+// whatever the seed.
+double rsqrt_newton_bound() {
+    double e = std::ldexp(1.0, -QR_RSQRT_TABLE_BITS);
+    for (int i = 0; i < QR_RSQRT_NEWTON; ++i) e = 1.5 * e * e;
+    return QR_RSQRT_32BIT && QR_RSQRT_NEWTON ? std::max(e, std::ldexp(1.0, -13)) : e;
+}
+// Plus the Q30 rounding of the steps (below 2^-28).
+double rsqrt_error_bound() { return rsqrt_newton_bound() + std::ldexp(1.0, -28); }
+
 TEST(Rsqrt, DenseSweepRelativeError) {
     // x in [1/4, 1) as Q32; result Q30. Every 257th input plus the interval ends.
     double worst = 0;
@@ -49,8 +63,11 @@ TEST(Rsqrt, DenseSweepRelativeError) {
     }
     const double last = 1.0 / std::sqrt(0xFFFFFFFFu / 4294967296.0);
     worst = std::max(worst, std::fabs(qr::rsqrt_q30(0xFFFFFFFFu) / 1073741824.0 - last) / last);
-    // 2 Newton steps from a 48-entry seed table: ~1e-8 (rounding of Q30 dominates).
-    EXPECT_LT(worst, 2e-8);
+    EXPECT_LT(worst, rsqrt_error_bound());
+    // Where the Newton term dominates the rounding, the bound is not loose:
+    // the sweep comes within a factor 2 of it (else the analysis above no
+    // longer describes the code).
+    if (!QR_RSQRT_32BIT && rsqrt_newton_bound() > 16 * std::ldexp(1.0, -28)) EXPECT_GT(worst, rsqrt_newton_bound() / 2);
 }
 
 TEST(Normalize, RandomVectorsOfEveryMagnitude) {
@@ -66,7 +83,10 @@ TEST(Normalize, RandomVectorsOfEveryMagnitude) {
             const double s = std::ldexp(1.0, qr::kUnitFrac);
             worst = std::max({worst, std::fabs(u.x / s - v.x / n), std::fabs(u.y / s - v.y / n), std::fabs(u.z / s - v.z / n)});
         }
-    EXPECT_LT(worst, 4.0 / std::ldexp(1.0, std::min(qr::kUnitFrac, 26)));
+    // The rsqrt's relative error scales every component (|component| <= 1),
+    // plus a few units of the format's last place and of the 26-bit mantissa
+    // normalize_unit keeps.
+    EXPECT_LT(worst, rsqrt_error_bound() + 4.0 / std::ldexp(1.0, std::min(qr::kUnitFrac, 26)));
 }
 
 TEST(Recip, QuotientsOverEveryMagnitude) {
@@ -99,13 +119,13 @@ TEST(Normalize, ExtremeComponents) {
         const qr::Vec3i u = qr::normalize_unit(v);
         const double s = std::ldexp(1.0, qr::kUnitFrac);
         const double len = std::sqrt(double(u.x) * u.x + double(u.y) * u.y + double(u.z) * u.z) / s;
-        EXPECT_NEAR(len, 1.0, 1e-7) << v.x << "," << v.y << "," << v.z;
+        EXPECT_NEAR(len, 1.0, rsqrt_error_bound() + 1e-7) << v.x << "," << v.y << "," << v.z;
     }
 }
 
 class PowTable : public ::testing::TestWithParam<double> {};
 
-TEST_P(PowTable, WithinHalfALevelOverEveryQ20Input) {
+TEST_P(PowTable, WithinTheBoundOverEveryQ20Input) {
     const double s = GetParam();
     const qr::host::PowTableData t = qr::host::make_pow_table(s);
     // Measured independently of the generator's own check.
@@ -114,10 +134,19 @@ TEST_P(PowTable, WithinHalfALevelOverEveryQ20Input) {
         const double exact = std::pow(x / double(qr::kPowOne), s) * 255.0;
         worst = std::max(worst, std::fabs(qr::pow_lookup(t.view(), int32_t(x)) / 65536.0 * 255.0 - exact));
     }
-    EXPECT_LE(worst, 0.5) << "s = " << s;
-    // Sized from s: a table only as large as the exponent needs.
-    EXPECT_LE(t.values.size(), 128u) << "s = " << s;
-    EXPECT_GE(t.values.size(), 8u) << "s = " << s;
+    const double bound = QR_POW_TABLE_ERROR_MILLI / 1000.0;
+    EXPECT_LE(worst, std::min(bound, 0.5)) << "s = " << s;
+    EXPECT_NEAR(worst, t.max_error_levels, 1e-9) << "s = " << s;  // the generator reports what it built
+#if QR_POW_METHOD == 0
+    // Only as large as the bound needs: interpolation error h^2 s^2 / 8 (in
+    // full scale) over u < ln(255 / c) / s, c = the cut-off (half the bound,
+    // at most a quarter level), needs about ln(255 / c) sqrt(255 / (8 bound))
+    // entries whatever s is; the power-of-two step can double that.
+    const double cutoff = std::min(0.25, bound / 2);
+    const double needed = std::log(255.0 / cutoff) * std::sqrt(255.0 / (8.0 * bound));
+    EXPECT_LE(double(t.values.size()), 2.0 * needed + 3) << "s = " << s;
+    if (s >= 8) EXPECT_GE(double(t.values.size()), 0.5 * needed) << "s = " << s;  // (s = 1 is linear: exact with 3)
+#endif
     // Negative and over-one inputs are clamped, never wrap.
     EXPECT_EQ(qr::pow_lookup(t.view(), -5), 0u);
     EXPECT_EQ(qr::pow_lookup(t.view(), int32_t(qr::kPowOne) + 100), qr::pow_lookup(t.view(), int32_t(qr::kPowOne)));

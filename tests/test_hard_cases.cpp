@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "convert.h"
 #include "metrics.h"
@@ -97,6 +98,49 @@ TEST(HardCase, PeakHighlightExactlyOneAndJustBelow) {
             EXPECT_NEAR(rgb[0] / 65536.0 * 255, expect * 255, 0.5) << "s " << sh << " angle " << a;
         }
     }
+}
+
+// 2b. The same peak reached through normalize_unit, as the fragment program
+// reaches it: N, L and V arrive unnormalised (interpolated) at any magnitude,
+// and rsqrt_q30's error (config.h: 2^-15.4 with one Newton step, one-sided:
+// the vectors come out short) lowers R.V, which s multiplies. Stated outcome,
+// for the specular term alone (Ks = 0.4) against the exact value from the
+// same integer vectors, magnitudes 2^8 to 2^30: within a quarter level at the
+// scene's s = 100, within one level at s = 1000 (with the pow table's own
+// error included).
+void peak_through_normalisation(double shininess, double bound) {
+    auto c = material_scene(shininess, 1.0, 0.0, 0.0, 0.4);  // specular alone
+    const qr::FixedMaterial& m = c->fixed.material;
+    std::mt19937 rng(5);
+    std::normal_distribution<double> g;
+    std::uniform_int_distribution<int> bits(8, 30);
+    double worst = 0;
+    for (int i = 0; i < 200000; ++i) {
+        const glm::dvec3 vd = glm::normalize(glm::dvec3(g(rng), g(rng), std::fabs(g(rng)) + 0.5));
+        const glm::dvec3 ld = glm::normalize(glm::dvec3(g(rng), g(rng), std::fabs(g(rng)) + 0.5));
+        // N = the half vector, tilted by up to 0.05 rad: R.V from 1 down to about cos 0.1.
+        const glm::dvec3 nd = glm::normalize(glm::normalize(vd + ld) + 0.05 * glm::dvec3(g(rng), g(rng), g(rng)) / 1.7);
+        const auto scaled = [&](glm::dvec3 d) {
+            const double k = std::ldexp(1.0, bits(rng)) - 1;
+            return qr::Vec3i{int32_t(std::lround(d.x * k)), int32_t(std::lround(d.y * k)), int32_t(std::lround(d.z * k))};
+        };
+        const qr::Vec3i ni = scaled(nd), li = scaled(ld), vi = scaled(vd);
+        const auto exact_dir = [](qr::Vec3i v) { return glm::normalize(glm::dvec3(v.x, v.y, v.z)); };
+        const glm::dvec3 ne = exact_dir(ni), le = exact_dir(li), ve = exact_dir(vi);
+        if (glm::dot(ne, le) <= 0.01) continue;
+        qr::qc16_t rgb[3];
+        qr::phong_light(m, qr::normalize_unit(ni), qr::normalize_unit(li), qr::normalize_unit(vi), true, rgb);
+        const double rv = glm::dot(glm::reflect(-le, ne), ve);
+        const double expect = 0.4 * std::pow(std::max(rv, 0.0), shininess) * 255;
+        worst = std::max(worst, std::fabs(rgb[0] / 65536.0 * 255 - expect));
+    }
+    EXPECT_LE(worst, bound) << "s = " << shininess;
+    EXPECT_GT(worst, 0.0) << "s = " << shininess;  // the sweep reached the peak's slope at all
+}
+
+TEST(HardCase, PeakHighlightThroughNormalisation) {
+    peak_through_normalisation(100.0, 0.25);
+    peak_through_normalisation(1000.0, 1.0);
 }
 
 // 3. Zero-length vectors.

@@ -33,6 +33,7 @@ endforeach()
 # switches change the scene data and the arithmetic): same QR_EXTRA_DEFINES.
 file(STRINGS "${QR_HOST_BUILD_DIR}/CMakeCache.txt" host_defines REGEX "^QR_EXTRA_DEFINES:")
 string(REGEX REPLACE "^QR_EXTRA_DEFINES:[A-Z]*=" "" host_defines "${host_defines}")
+string(REPLACE "\\;" ";" host_defines "${host_defines}")  # the cache escapes the list separator
 if(NOT "${host_defines}" STREQUAL "${QR_EXTRA_DEFINES}")
   message(FATAL_ERROR " QR_EXTRA_DEFINES differ: host build '${host_defines}', firmware '${QR_EXTRA_DEFINES}': the frames would not match")
 endif()

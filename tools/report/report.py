@@ -35,20 +35,21 @@ POINTS = [
      "pow table by 1 - x, nearest entry instead of interpolation (the generator refines the step until the bound holds)"),
     ("pow-squaring", "pow method", {"QR_POW_METHOD": 2}, "x^s by repeated squaring in Q30, no table"),
     ("pow-by-x", "pow method", {"QR_POW_METHOD": 3},
-     "pow table indexed by x, uniform over [0, 1], interpolated; no cut-off where x^s falls below a quarter level"),
-    ("pow-err-0.3", "pow table bound", {"QR_POW_TABLE_ERROR_MILLI": 300},
-     "pow table error bound 0.3 level (finer step; below about 0.25 level the table's cut-off at a quarter level "
-     "dominates and methods 0 and 1 cannot meet the bound)"),
+     "pow table indexed by x, uniform over [0, 1], interpolated; no cut-off"),
+    ("pow-err-0.05", "pow table bound", {"QR_POW_TABLE_ERROR_MILLI": 50}, "pow table error bound 0.05 level (finer step)"),
+    ("pow-err-0.2", "pow table bound", {"QR_POW_TABLE_ERROR_MILLI": 200}, "pow table error bound 0.2 level"),
+    ("pow-err-0.45", "pow table bound", {"QR_POW_TABLE_ERROR_MILLI": 450},
+     "pow table error bound 0.45 level (the smallest table within the issue's half a level)"),
     ("pow-err-2", "pow table bound", {"QR_POW_TABLE_ERROR_MILLI": 2000}, "pow table error bound 2 levels (coarser step)"),
     ("pow-err-8", "pow table bound", {"QR_POW_TABLE_ERROR_MILLI": 8000}, "pow table error bound 8 levels (coarser step)"),
     ("rsqrt-bits4", "rsqrt table", {"QR_RSQRT_TABLE_BITS": 4}, "rsqrt seed table of 12 entries"),
     ("rsqrt-bits6", "rsqrt table", {"QR_RSQRT_TABLE_BITS": 6}, "rsqrt seed table of 48 entries"),
     ("rsqrt-bits10", "rsqrt table", {"QR_RSQRT_TABLE_BITS": 10}, "rsqrt seed table of 768 entries"),
     ("rsqrt-newton0", "rsqrt Newton", {"QR_RSQRT_NEWTON": 0}, "no Newton step: the seed table alone"),
-    ("rsqrt-newton1", "rsqrt Newton", {"QR_RSQRT_NEWTON": 1}, "one Newton step"),
+    ("rsqrt-newton2", "rsqrt Newton", {"QR_RSQRT_NEWTON": 2}, "two Newton steps"),
     ("rsqrt-newton3", "rsqrt Newton", {"QR_RSQRT_NEWTON": 3}, "three Newton steps"),
-    ("rsqrt-bits10-newton1", "rsqrt Newton", {"QR_RSQRT_TABLE_BITS": 10, "QR_RSQRT_NEWTON": 1},
-     "768-entry seed table and one Newton step"),
+    ("rsqrt-bits6-newton2", "rsqrt Newton", {"QR_RSQRT_TABLE_BITS": 6, "QR_RSQRT_NEWTON": 2},
+     "48-entry seed table and two Newton steps"),
     ("rsqrt-32bit", "rsqrt products", {"QR_RSQRT_32BIT": 1}, "Newton steps with 32x32->32 products only (about 14 bits)"),
     ("unit14", "unit format", {"QR_UNIT_FRAC": 14}, "unit vectors Q1.14: dot products in 32 bits"),
     ("unit20", "unit format", {"QR_UNIT_FRAC": 20}, "unit vectors Q.20"),
@@ -56,9 +57,12 @@ POINTS = [
     ("subpixel4", "sub-pixel", {"QR_SUBPIXEL_BITS": 4}, "screen coordinates snapped to 1/16 pixel (the reference snaps alike)"),
     ("subpixel6", "sub-pixel", {"QR_SUBPIXEL_BITS": 6}, "screen coordinates snapped to 1/64 pixel (the reference snaps alike)"),
     ("depth24", "depth", {"QR_DEPTH_BITS": 24}, "24-bit depth buffer (uint32 per pixel)"),
-    ("lean32", "combination", {"QR_UNIT_FRAC": 14, "QR_RSQRT_32BIT": 1, "QR_RSQRT_NEWTON": 1},
-     "unit14 + rsqrt-32bit with one Newton step: 32-bit dot products and rsqrt steps (the normalisation's "
+    ("lean32", "combination", {"QR_UNIT_FRAC": 14, "QR_RSQRT_32BIT": 1},
+     "unit14 + rsqrt-32bit: 32-bit dot products and rsqrt steps (the normalisation's "
      "scaling and the colour products stay 64-bit)"),
+    ("shipped-v1", "combination", {"QR_RSQRT_NEWTON": 2, "QR_POW_TABLE_ERROR_MILLI": 450},
+     "the first shipped configuration: two Newton steps and the 0.45-level pow table (its cut-off now at half "
+     "the bound, 0.225 level, where it was a quarter level)"),
 ]
 
 
@@ -95,7 +99,7 @@ def cached_defines(build_dir):
     for line in cache:
         for key in ("QR_EXTRA_DEFINES", "CMAKE_BUILD_TYPE"):
             if line.startswith(key + ":"):
-                vals[key] = line.split("=", 1)[1]
+                vals[key] = line.split("=", 1)[1].replace("\\;", ";")  # the cache escapes list separators
     return vals
 
 
@@ -111,6 +115,73 @@ def build_point(name, defines, args, targets, logs):
             return False, logf
     rc = run(["cmake", "--build", d, "-j", str(args.jobs), "--target"] + targets, logf)
     return rc == 0, logf
+
+
+# The MCU speed axis: every point's firmware (firmware/boards, mps2-an385) built
+# for each CPU against that point's host build (its scene_to_c converts the
+# scene with the same switches), run under QEMU with -icount shift=0.
+MCU_CPUS = ["m3", "m0"]
+# The bunny rotations of tests/test_modes.cpp (the firmware renders rotations of
+# the mesh only, so the three light positions of the host sweep are not among them).
+MCU_POSES = "0,0,0;0,40,0;0,95,0;0,180,0;0,260,0;25,0,0;-20,60,10;10,140,-15"
+INSTR_TOL = 0.005  # instruction counts within 0.5% of each other count as equal
+
+
+def build_mcu(name, defines, cpu, args, logs):
+    d = os.path.join(args.mcu_root, cpu, name)
+    logf = os.path.join(logs, f"{name}-{cpu}.log")
+    open(logf, "w").close()
+    want = defines_str(defines)
+    if (cached_defines(d) or {}).get("QR_EXTRA_DEFINES") != want:
+        rc = run(["cmake", "-S", ROOT, "-B", d, "-DCMAKE_TOOLCHAIN_FILE=" + os.path.join(ROOT, "cmake", "arm-none-eabi.cmake"),
+                  "-DCMAKE_BUILD_TYPE=Release", "-DQR_MCU_CPU=cortex-" + cpu, "-DQR_BOARD=mps2-an385",
+                  "-DQR_PIXEL_FORMAT=RGB565", "-DQR_PIPELINE_FORMATS=RGB565", "-DQR_FIRMWARE_POSES=" + MCU_POSES,
+                  "-DQR_HOST_BUILD_DIR=" + os.path.join(args.build_root, name), "-DQR_EXTRA_DEFINES=" + want], logf)
+        if rc != 0:
+            return False, logf
+    rc = run(["cmake", "--build", d, "-j", str(args.jobs), "--target", "qraster_mps2_noprof"], logf)
+    return rc == 0, logf
+
+
+def fnv1a(data):
+    """As tools/report/sweep_point.cpp's hash of an RGB565 frame (its bytes, little-endian)."""
+    h = 1469598103934665603
+    for b in data:
+        h = ((h ^ b) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+    return "%016x" % h
+
+
+def run_mcu(name, cpu, args):
+    """Runs a point's firmware under QEMU; per mode: instructions and shaded
+    pixels summed over the poses, frames, and the hash of the pose-0 frame."""
+    import tempfile
+    elf = os.path.join(args.mcu_root, cpu, name, "firmware", "boards", "qraster_mps2_noprof.elf")
+    with tempfile.TemporaryDirectory(prefix="qraster-sweep-") as work:
+        r = subprocess.run(["qemu-system-arm", "-M", "mps2-an385", "-nographic", "-monitor", "none",
+                            "-semihosting-config", "enable=on,target=native", "-icount", "shift=0", "-kernel", elf],
+                           cwd=work, capture_output=True, text=True, timeout=300)
+        try:
+            with open(os.path.join(work, "report.txt")) as f:
+                lines = f.read().splitlines()
+        except OSError:
+            lines = []
+        if r.returncode != 0 or not lines:
+            raise RuntimeError(f"{elf}: QEMU exit {r.returncode}: {(r.stdout + r.stderr).strip()[-500:]}")
+        if not any("instructions_per_tick=40.000" in ln for ln in lines):
+            raise RuntimeError(f"{elf}: calibration is not 40 instructions per tick")
+        out = {m: {"instructions": 0, "shaded": 0, "frames": 0} for m in MODES}
+        for ln in lines:
+            if not ln.startswith("frame "):
+                continue
+            kv = dict(f.split("=", 1) for f in ln.split()[1:] if "=" in f)
+            m = out[kv["mode"]]
+            m["instructions"] += int(kv["instructions"])
+            m["shaded"] += int(kv["shaded"])
+            m["frames"] += 1
+            if kv["pose"] == "0":
+                with open(os.path.join(work, kv["file"]), "rb") as f:
+                    m["hash"] = fnv1a(f.read())
+    return out
 
 
 def sweep_point(name, args, extra):
@@ -179,25 +250,46 @@ def loadavg():
 
 # ---------------------------------------------------------------- Pareto front
 
-ERROR_TOL = 0.02  # mean errors within 2% of each other count as equal (a few pixels' worth of rounding luck)
+# Mean errors count as equal when the difference of the two sums of |error|
+# is within ERROR_SIGMAS standard deviations of rounding luck. A change of the
+# arithmetic moves some samples across a rounding boundary one way and some the
+# other, as if at random: the sums differ by chance with a variance of about the
+# sum of the squared errors of both images (a difference of two sums of
+# independent per-sample errors). The errors are pooled over the same pixels in
+# every configuration (the poses are the same), so the sums compare as means.
+ERROR_SIGMAS = 2.0
 
 
-def equal_error(ea, eb):
-    return abs(ea - eb) <= ERROR_TOL * max(ea, eb)
+def error_sigma(ra, rb):
+    """Standard deviation of the difference of the mean errors of rows ra and rb, by rounding luck alone."""
+    na, nb = 3 * ra["covered"], 3 * rb["covered"]
+    return math.sqrt(ra["sum_sq"] / na ** 2 + rb["sum_sq"] / nb ** 2)
+
+
+def equal_error(ra, rb):
+    return abs(ra["mean_abs"] - rb["mean_abs"]) <= ERROR_SIGMAS * error_sigma(ra, rb)
+
+
+class Axis:
+    """A speed axis of the Pareto front: the row key, its name, and the
+    tolerance (name, mode) -> relative difference that counts as equal."""
+    def __init__(self, key, label, tol):
+        self.key, self.label, self.tol = key, label, tol
 
 
 def front(points, tol_of):
-    """points: name -> (time, error). a dominates b if a is no slower and no
-    less accurate, and better in one of the two, where times within the noise
-    tolerance and mean errors within ERROR_TOL count as equal."""
+    """points: name -> (speed, row). a dominates b if a is no slower and no
+    less accurate, and better in one of the two, where speeds within tol_of
+    and mean errors within ERROR_SIGMAS of rounding luck count as equal."""
     def dominates(a, b):
-        ta, ea = points[a]
-        tb, eb = points[b]
+        (ta, ra), (tb, rb) = points[a], points[b]
+        ea, eb = ra["mean_abs"], rb["mean_abs"]
         tol = max(tol_of(a), tol_of(b))
         faster = ta < tb * (1 - tol)
         no_slower = ta <= tb * (1 + tol)
-        better = ea < eb and not equal_error(ea, eb)
-        no_worse = ea <= eb or equal_error(ea, eb)
+        same = equal_error(ra, rb)
+        better = ea < eb and not same
+        no_worse = ea <= eb or same
         return no_slower and no_worse and (faster or better)
     return {b: sorted((a for a in points if a != b and dominates(a, b)), key=lambda a: points[a][0]) for b in points}
 
@@ -238,52 +330,65 @@ def gnuplot_terminal():
     return None
 
 
-def plot(mode, rows, fronts, default, out_png, work, term, tol):
+def plot(mode, rows, fronts, default, out_png, work, term, axis, which):
+    """Speed (axis.key) against mean error, the front marked, the default
+    highlighted. Host time has a bar from the fastest to the slowest process;
+    instruction counts are exact."""
     os.makedirs(work, exist_ok=True)
     dat = os.path.join(work, f"{mode}_points.dat")
     fr = os.path.join(work, f"{mode}_front.dat")
     de = os.path.join(work, f"{mode}_default.dat")
     floor = 1e-5  # log scale: a mean error of exactly 0 is drawn at the floor
     font = "Sans,10" if term == "pngcairo" else "10"
+    key = axis.key
     d = rows[default]
-    # Points indistinguishable from the default (time within the tolerance, mean
-    # error within ERROR_TOL) sit on top of it: they are counted, not labelled.
+
+    def bar(r):
+        return (r["ns_px_min"], r["ns_px_max"]) if key == "ns_px" else (r[key], r[key])
+    # Points indistinguishable from the default (speed within the tolerance, mean
+    # error within rounding luck) sit on top of it: they are counted, not labelled.
     same = [n for n, r in rows.items() if n != default and n not in fronts
-            and abs(r["ns_px"] / d["ns_px"] - 1) <= max(tol, r["spread"], d["spread"])
-            and equal_error(r["mean_abs"], d["mean_abs"])]
+            and abs(r[key] / d[key] - 1) <= max(axis.tol(n, mode), axis.tol(default, mode))
+            and equal_error(r, d)]
     with open(dat, "w") as f:
         for name, r in rows.items():
             label = "" if name in same or name == default or name in fronts else name  # front: labelled below
-            f.write(f"\"{label}\" {r['ns_px']:.4f} {max(r['mean_abs'], floor):.6g} {r['ns_px_min']:.4f} {r['ns_px_max']:.4f}\n")
+            lo, hi = bar(r)
+            f.write(f"\"{label}\" {r[key]:.4f} {max(r['mean_abs'], floor):.6g} {lo:.4f} {hi:.4f}\n")
+    front_sorted = sorted(fronts, key=lambda n: (rows[n][key], rows[n]["mean_abs"]))
     with open(fr, "w") as f:
-        for name in sorted(fronts, key=lambda n: (rows[n]["ns_px"], rows[n]["mean_abs"])):
-            label = "" if name == default else name  # the default has its own label
-            f.write(f"\"{label}\" {rows[name]['ns_px']:.4f} {max(rows[name]['mean_abs'], floor):.6g}\n")
+        for name in front_sorted:
+            f.write(f"\"\" {rows[name][key]:.4f} {max(rows[name]['mean_abs'], floor):.6g}\n")
     errs = [max(r["mean_abs"], floor) for r in rows.values()]
     # Front labels on three staggered lines below their points, so that
     # neighbours on the front do not print over each other.
-    front_sorted = sorted(fronts, key=lambda n: (rows[n]["ns_px"], rows[n]["mean_abs"]))
     frl = []
     for j in range(3):
         path = os.path.join(work, f"{mode}_front_labels{j}.dat")
         with open(path, "w") as f:
             for i, name in enumerate(front_sorted):
                 if i % 3 == j and name != default:
-                    f.write(f"\"{name}\" {rows[name]['ns_px']:.4f} {max(rows[name]['mean_abs'], floor):.6g}\n")
+                    f.write(f"\"{name}\" {rows[name][key]:.4f} {max(rows[name]['mean_abs'], floor):.6g}\n")
         frl.append(f'     "{path}" using 2:3:1 with labels left offset 0.8,{-0.9 - 1.0 * j:.1f} font "{font}" '
                    f'tc rgb "#1f5fbf" notitle, \\\n')
-    # At least +-10% around the default on the time axis, so that noise-sized
+    # At least +-10% around the default on the speed axis, so that small
     # differences do not fill the whole plot.
-    ts = [r["ns_px_min"] for r in rows.values()] + [r["ns_px_max"] for r in rows.values()]
-    x0, x1 = min(min(ts), 0.9 * d["ns_px"]), max(max(ts), 1.1 * d["ns_px"])
+    ts = [v for r in rows.values() for v in bar(r)]
+    x0, x1 = min(min(ts), 0.9 * d[key]), max(max(ts), 1.1 * d[key])
     with open(de, "w") as f:
         label = default + (f" (+{len(same)} alike, unlabelled)" if same else "")
-        f.write(f"\"{label}\" {d['ns_px']:.4f} {max(d['mean_abs'], floor):.6g}\n")
+        f.write(f"\"{label}\" {d[key]:.4f} {max(d['mean_abs'], floor):.6g}\n")
+    if which == "host":
+        title = f"{mode}: host CPU time per covered pixel against mean error (sweep of tools/report.sh)"
+        xlabel = "ns per covered pixel (host CPU time; point: fastest process, bar: to the slowest)"
+    else:
+        title = f"{mode}: Cortex-M3 instructions per covered pixel against mean error (sweep of tools/report.sh)"
+        xlabel = "instructions per covered pixel, Cortex-M3 firmware under QEMU -icount (exact counts)"
     script = f"""
 set terminal {term} size 1100,750 font "{font}"
 set output "{out_png}"
-set title "{mode}: host CPU time per covered pixel against mean error (sweep of tools/report.sh)"
-set xlabel "ns per covered pixel (host CPU time; point: fastest process, bar: to the slowest)"
+set title "{title}"
+set xlabel "{xlabel}"
 set ylabel "mean |error| vs double reference (8-bit levels, log scale)"
 set logscale y
 set yrange [{min(errs) / 2:.6g}:{max(errs) * 3:.6g}]
@@ -314,12 +419,19 @@ def main():
                     help="timing rounds; each renders every pose and mode once per process (default 40)")
     ap.add_argument("--procs", type=int, default=2, help="timing processes per configuration (default 2)")
     ap.add_argument("--only", help="comma-separated point names (default: all; 'default' is always added)")
-    ap.add_argument("--no-mcu", action="store_true", help="skip tools/bench_mcu.sh")
+    ap.add_argument("--no-mcu", action="store_true",
+                    help="skip the firmware builds and QEMU counts (the front then uses host time) and tools/bench_mcu.sh")
     ap.add_argument("--mcu-timeout", type=int, default=600, help="seconds for tools/bench_mcu.sh (default 600)")
     ap.add_argument("--build-root", default=os.path.join(ROOT, "build", "sweep"))
+    ap.add_argument("--mcu-root", default=os.path.join(ROOT, "build", "sweep-mcu"))
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "report.md"))
     args = ap.parse_args()
     args.build_root = os.path.abspath(args.build_root)
+    args.mcu_root = os.path.abspath(args.mcu_root)
+    if not args.no_mcu:
+        for tool in ("arm-none-eabi-g++", "qemu-system-arm"):
+            if shutil.which(tool) is None:
+                sys.exit(f"report: {tool} not found (bash tools/setup.sh), or pass --no-mcu")
     t_start = time.time()
     started = datetime.datetime.now(datetime.timezone.utc)
     fingerprint = source_fingerprint()
@@ -344,7 +456,13 @@ def main():
         log(f"[{i}/{n}] building {name} ({defines_str(defines) or 'no extra defines'}) ...")
         t0 = time.time()
         targets = ["qraster_sweep_point"] + (["qraster_bench", "qraster_bench_stages"] if name == "default" else [])
+        if not args.no_mcu:
+            targets += ["scene_to_c", "qraster"]  # what the firmware build of this point uses
         ok, logf = build_point(name, defines, args, targets, logs)
+        for cpu in ([] if args.no_mcu or not ok else MCU_CPUS):
+            ok, logf = build_mcu(name, defines, cpu, args, logs)
+            if not ok:
+                break
         if ok:
             built.append(name)
             log(f"[{i}/{n}] built {name} in {time.time() - t0:.0f} s")
@@ -368,6 +486,20 @@ def main():
             failed[name] = str(e)
             log(f"[{i}/{len(built)}] FAILED: {e}")
     measured = [b for b in built if b in results]
+
+    # 2b. MCU instruction counts (deterministic: once per point and CPU).
+    counts = {}
+    if not args.no_mcu:
+        for i, name in enumerate(list(measured), 1):
+            log(f"[{i}/{len(measured)}] QEMU instruction counts of {name} ({', '.join(MCU_CPUS)}) ...")
+            try:
+                counts[name] = {cpu: run_mcu(name, cpu, args) for cpu in MCU_CPUS}
+            except (RuntimeError, subprocess.TimeoutExpired) as e:
+                failed[name] = str(e)
+                measured.remove(name)
+                log(f"[{i}/{len(measured)}] FAILED: {e}")
+        if "default" not in measured:
+            sys.exit("report: the default configuration's firmware failed: " + failed.get("default", "?"))
 
     # 3. Timing: --procs processes of every configuration's program stay up,
     # all on one CPU (so none of them gets a quieter or busier core than the
@@ -458,11 +590,20 @@ def main():
                 "max_abs": e["max_abs"], "mean_abs": e["mean_abs"], "psnr": e["psnr_db"],
                 "over1": e["share_over1"], "exact": e["share_exact"],
                 "only_test": e["only_test"], "only_ref": e["only_ref"], "covered": e["covered_both"],
+                "sum_abs": e["sum_abs"], "sum_sq": e["sum_sq"],
                 "int_vs_phong": r["int_vs_phong"], "ref_vs_phong": r["ref_vs_phong"],
                 "pow_entries": r["pow_entries"], "pow_bytes": r["pow_bytes"], "pow_table_error": r["pow_table_error"],
                 "pow_method": r["defines"]["QR_POW_METHOD"], "rsqrt_error": r["rsqrt_rel_error"],
                 "hash": r["hash"], "shaded": r["shaded"], "rasterized": r["rasterized"], "poses": r["poses"],
             }
+            if name in counts:
+                c = counts[name]
+                for cpu in MCU_CPUS:
+                    rows[m][name][cpu + "_px"] = c[cpu][m]["instructions"] / c[cpu][m]["shaded"]
+                    rows[m][name][cpu + "_frame"] = c[cpu][m]["instructions"] / c[cpu][m]["frames"]
+                rows[m][name]["mcu_frames"] = c["m3"][m]["frames"]
+                # Bit-exact: the firmware's pose-0 frame is the host build's (same hash), on every CPU.
+                rows[m][name]["fw_match"] = all(c[cpu][m].get("hash") == r["hash"] for cpu in MCU_CPUS)
     # Times closer than this count as equal: at least 2%, or twice the median
     # spread (process to process) over every configuration and mode; a pair
     # also counts as equal within either configuration's own spread.
@@ -470,16 +611,24 @@ def main():
     noise = {"median": median(spreads), "max": spreads[-1],
              "max_at": max(((rows[m][n]["spread"], f"{n} {m}") for m in MODES for n in measured))[1]}
     tol_floor = max(0.02, 2 * noise["median"])
-    fronts, dominated = {}, {}
-    for m in MODES:
-        pts = {name: (rows[m][name]["ns_px"], rows[m][name]["mean_abs"]) for name in measured}
-        dom = front(pts, lambda name, m=m: max(tol_floor, rows[m][name]["spread"]))
-        dominated[m] = dom
-        fronts[m] = [name for name in measured if not dom[name]]
+    # Two fronts per mode: over M3 instructions per covered pixel (deterministic;
+    # the one the default must sit on) and over host CPU time (noisy).
+    axes = {"host": Axis("ns_px", "host ns/px", lambda name, m: max(tol_floor, rows[m][name]["spread"]))}
+    if counts:
+        axes["m3"] = Axis("m3_px", "M3 instructions/px", lambda name, m: INSTR_TOL)
+    primary = "m3" if counts else "host"
+    fronts, dominated = {a: {} for a in axes}, {a: {} for a in axes}
+    for a, ax in axes.items():
+        for m in MODES:
+            pts = {name: (rows[m][name][ax.key], rows[m][name]) for name in measured}
+            dom = front(pts, lambda name, m=m, ax=ax: ax.tol(name, m))
+            dominated[a][m] = dom
+            fronts[a][m] = [name for name in measured if not dom[name]]
     plots = {}
     for m in MODES:
         png = os.path.join(os.path.dirname(args.out), f"report_{m}.png")
-        plot(m, rows[m], fronts[m], "default", png, os.path.join(args.build_root, "plot"), term, tol_floor)
+        plot(m, rows[m], fronts[primary][m], "default", png, os.path.join(args.build_root, "plot"), term,
+             axes[primary], primary)
         plots[m] = os.path.basename(png)
 
     # Sources edited during the run would mix versions across configurations.
@@ -499,7 +648,8 @@ def main():
     with open(os.path.join(args.build_root, "results.json"), "w") as f:  # the figures behind the report
         json.dump({"rows": rows, "noise": noise, "fronts": fronts, "failed": failed}, f, indent=1)
     write_report(args, started, time.time() - t_start, t_built - t_start, points, measured, failed, rows, noise, fronts,
-                 dominated, plots, bench, mcu, golden, load_before, load_after, tol_floor, term, sources_changed)
+                 dominated, plots, bench, mcu, golden, load_before, load_after, tol_floor, term, sources_changed,
+                 axes, primary)
     log(f"wrote {os.path.relpath(args.out, ROOT)} and {', '.join(plots.values())} in {time.time() - t_start:.0f} s")
 
 
@@ -517,15 +667,15 @@ def described(name):
     return ""
 
 
-def versus(rows, name, ref="default"):
+def versus(rows, name, ref="default", key="ns_px"):
     a, b = rows[name], rows[ref]
-    dt = (a["ns_px"] / b["ns_px"] - 1) * 100
+    dt = (a[key] / b[key] - 1) * 100
     er = a["mean_abs"] / b["mean_abs"] if b["mean_abs"] > 0 else float("inf")
     return dt, er
 
 
 def write_report(args, started, elapsed, build_s, points, measured, failed, rows, noise, fronts, dominated, plots,
-                 bench, mcu, golden, load_before, load_after, tol_floor, term, sources_changed):
+                 bench, mcu, golden, load_before, load_after, tol_floor, term, sources_changed, axes, primary):
     rev = git("rev-parse", "--short", "HEAD") or "unknown"
     dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
     d = rows["phong"]["default"]
@@ -545,10 +695,21 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
     w("")
     w(f"- {len(measured)} configurations of the same code, each built in its own directory "
       f"(`build/sweep/<name>`, `-DQR_EXTRA_DEFINES=...`, Release) with only `qraster_sweep_point` "
-      "(tools/report/sweep_point.cpp).")
+      "(tools/report/sweep_point.cpp)" + (
+          ", and its firmware (firmware/boards, mps2-an385, without profiling marks) for Cortex-M3 and for Cortex-M0 "
+          "(`build/sweep-mcu/<cpu>/<name>`, converted by that configuration's own scene_to_c)." if primary == "m3" else "."))
     w(f"- Scene: the default bunny scene, 240x240, in {d['poses']} poses (the default, 7 more rotations of the bunny, "
       "3 light positions: those of tests/test_modes.cpp).")
-    w(f"- Speed: host CPU time (thread CPU clock) of clear + render() into an RGB565 target. {args.procs} processes "
+    if primary == "m3":
+        nf = rows["phong"]["default"]["mcu_frames"]
+        w(f"- Speed on the MCU (the axis of the Pareto front): instructions counted by QEMU (`-icount shift=0`, "
+          f"mps2-an385; SysTick calibrated to 40 instructions per tick on a loop of known length) for render() into "
+          f"the firmware's static RGB565 framebuffer, summed over {nf} frames per mode (the {nf} bunny rotations among "
+          "the poses; the firmware does not move the light), divided by the fragments shaded in them (M3 instr/px, "
+          "M0 instr/px; instr/frame = that sum / frames). The M0 build is ARMv6-M code run on QEMU's Cortex-M3 "
+          "model: instructions, not Cortex-M0 cycles. fw = host: the firmware's default-pose frame has the host "
+          "build's hash (bit-exact), on both CPUs.")
+    w(f"- Speed on the host: host CPU time (thread CPU clock) of clear + render() into an RGB565 target. {args.procs} processes "
       f"of every configuration's program stay up, all on one CPU, and in each of {args.rounds} rounds each of them "
       "renders every pose in every mode once, taking turns in a shuffled order, so that other work on the machine "
       "spreads over all of them. Per process, pose and mode the figure is the first quartile over the rounds (other "
@@ -566,22 +727,30 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
       "every pose: max and mean |error| per channel in 8-bit levels, PSNR, share of pixels with an error above one "
       "level (>1) and with none (exact); pixels covered by one image only are counted apart "
       "(coverage only-int / only-ref) and not in the errors.")
-    w(f"- Pareto front: over (ns/px, mean |error|). A configuration dominates another if it is no slower and no less "
-      f"accurate and better in one; times closer than {tol_floor * 100:.1f}% (2%, or twice the median spread if "
-      "larger) or than either configuration's spread count as equal, and so do mean errors "
-      f"within {ERROR_TOL * 100:.0f}% of each other.")
+    w(f"- Pareto front: over ({axes[primary].label}, mean |error|), per mode. A configuration dominates another if it "
+      "is no slower and no less accurate and better in one. Mean errors count as equal when they differ by less than "
+      f"{ERROR_SIGMAS:.0f} standard deviations of rounding luck: a change of the arithmetic moves samples across "
+      "rounding boundaries both ways as if at random, so two means differ by chance with a standard deviation of "
+      "sqrt(sum_a e^2 / n_a^2 + sum_b e^2 / n_b^2) (e: the per-sample errors, n: the samples; column ±2σ "
+      "gives twice that against the default). "
+      + (f"Instruction counts within {INSTR_TOL * 100:.1f}% count as equal. A second front over host ns/px "
+         "(column front host) treats as equal " if primary == "m3" else "Host times count as equal ")
+      + f"when closer than {tol_floor * 100:.1f}% (2%, or twice the median spread if larger) or than either "
+      "configuration's spread.")
     w("")
 
     # Default.
     w("## Default configuration")
     w("")
-    w("| mode | ns/frame | ns/px | max | mean | PSNR dB | >1 | exact | coverage only-int/only-ref | golden hash |")
-    w("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+    w("| mode | M3 instr/frame | M3 instr/px | M0 instr/px | fw = host | ns/frame | ns/px | max | mean | PSNR dB | >1 | "
+      "exact | coverage only-int/only-ref | golden hash |")
+    w("|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
     for m in MODES:
         r = rows[m]["default"]
         g = golden.get(m)
         gh = "matches" if g == r["hash"] else (f"differs ({r['hash']} vs {g})" if g else "no golden file")
-        w(f"| {m} | {r['ns_frame']:.0f} | {fmt_ns(r['ns_px'])} | {r['max_abs']} | {fmt_err(r['mean_abs'])} | "
+        w(f"| {m} | {mcu_cells(r, 'm3_frame')} | {mcu_cells(r, 'm3_px')} | {mcu_cells(r, 'm0_px')} | {fw_cell(r)} | "
+          f"{r['ns_frame']:.0f} | {fmt_ns(r['ns_px'])} | {r['max_abs']} | {fmt_err(r['mean_abs'])} | "
           f"{r['psnr']:.2f} | {pct(r['over1'])} | {pct(r['exact'])} | {r['only_test']}/{r['only_ref']} | {gh} |")
     w("")
     w(f"Pow table: {d['pow_entries']} entries ({d['pow_bytes']} bytes), exhaustive error {d['pow_table_error']:.3f} "
@@ -595,21 +764,27 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
     for m in MODES:
         w(f"## Sweep: {m}")
         w("")
-        w("| configuration | changes | ns/frame | ns/px | spread | vs default | max | mean | mean vs default | PSNR dB | >1 | "
-          "exact | coverage | pow table | rsqrt error | front |")
-        w("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+        w("| configuration | changes | M3 instr/px | vs default | M0 instr/px | fw = host | ns/px | spread | vs default | "
+          "max | mean | mean vs default | ±2σ | PSNR dB | >1 | exact | coverage | pow table | rsqrt error | front | front host |")
+        w("|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|")
         for name in measured:
             r = rows[m][name]
             dt, er = versus(rows[m], name)
-            on = "yes" if name in fronts[m] else "no"
+            on = "yes" if name in fronts[primary][m] else "no"
+            on_host = "yes" if name in fronts["host"][m] else "no"
             noise = abs(dt) <= 100 * max(tol_floor, r["spread"], rows[m]["default"]["spread"])
-            w(f"| {name} | `{changed(name)}` | {r['ns_frame']:.0f} | {fmt_ns(r['ns_px'])} | {r['spread'] * 100:.1f}% | "
-              f"{dt:+.1f}%{' (noise)' if noise and name != 'default' else ''} | {r['max_abs']} | {fmt_err(r['mean_abs'])} | x{er:.2f} | {r['psnr']:.2f} | {pct(r['over1'])} | "
-              f"{pct(r['exact'])} | {r['only_test']}/{r['only_ref']} | {fmt_pow(r)} | {fmt_rsqrt(r['rsqrt_error'])} | {on} |")
+            di = (r["m3_px"] / rows[m]["default"]["m3_px"] - 1) * 100 if "m3_px" in r else None
+            w(f"| {name} | `{changed(name)}` | {mcu_cells(r, 'm3_px')} | {'-' if di is None else '%+.1f%%' % di} | "
+              f"{mcu_cells(r, 'm0_px')} | {fw_cell(r)} | {fmt_ns(r['ns_px'])} | {r['spread'] * 100:.1f}% | "
+              f"{dt:+.1f}%{' (noise)' if noise and name != 'default' else ''} | {r['max_abs']} | {fmt_err(r['mean_abs'])} | x{er:.2f} | {fmt_err(ERROR_SIGMAS * error_sigma(r, rows[m]['default']))} | {r['psnr']:.2f} | {pct(r['over1'])} | "
+              f"{pct(r['exact'])} | {r['only_test']}/{r['only_ref']} | {fmt_pow(r)} | {fmt_rsqrt(r['rsqrt_error'])} | {on} | {on_host} |")
         w("")
         w(f"![{m}: speed against error]({plots[m]})")
         w("")
-        w(front_text(m, rows[m], fronts[m], dominated[m], tol_floor))
+        w(front_text(m, rows[m], fronts[primary][m], dominated[primary][m], axes[primary]))
+        if primary != "host":
+            w("")
+            w(front_text(m, rows[m], fronts["host"][m], dominated["host"][m], axes["host"]))
         w("")
     if failed:
         w("### Configurations that did not build or run")
@@ -644,8 +819,9 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
     # Knobs.
     w("## Which knobs matter")
     w("")
-    w("Per group, the range over its configurations of the change in phong ns/px and of the mean error "
-      "relative to the default, for phong and gouraud; a time change inside the noise tolerance above is noise.")
+    w(f"Per group, the range over its configurations of the change in {axes[primary].label} and of the mean error "
+      "relative to the default, for phong and gouraud" + (
+          "; a time change inside the noise tolerance above is noise." if primary == "host" else "."))
     w("")
     groups = []
     for name, group, _, _ in points:
@@ -657,7 +833,7 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
         names = [p[0] for p in points if p[1] == group and p[0] in measured]
         cells = []
         for m in ("phong", "gouraud"):
-            dts = [versus(rows[m], nm)[0] for nm in names]
+            dts = [versus(rows[m], nm, key=axes[primary].key)[0] for nm in names]
             ers = [versus(rows[m], nm)[1] for nm in names]
             cells.append(f"{min(dts):+.1f}% .. {max(dts):+.1f}%")
             cells.append(f"x{min(ers):.2f} .. x{max(ers):.2f}")
@@ -735,32 +911,42 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
         f.write("\n".join(L))
 
 
-def front_text(mode, rows, fr, dom, tol_floor):
+def mcu_cells(r, key):
+    return "%.0f" % r[key] if key in r else "-"
+
+
+def fw_cell(r):
+    return "-" if "fw_match" not in r else ("yes" if r["fw_match"] else "**NO**")
+
+
+def front_text(mode, rows, fr, dom, axis):
     d = rows["default"]
+    k = axis.key
+    unit = "ns/px" if k == "ns_px" else axis.label.split(" ", 1)[1]
     s = []
-    on = sorted(fr, key=lambda n: rows[n]["ns_px"])
-    s.append(f"Pareto front ({mode}), fastest first: " + ", ".join(
-        f"{n} ({fmt_ns(rows[n]['ns_px'])} ns/px, mean {fmt_err(rows[n]['mean_abs'])})" for n in on) + ".")
+    on = sorted(fr, key=lambda n: rows[n][k])
+    s.append(f"Pareto front over {axis.label} ({mode}), fastest first: " + ", ".join(
+        f"{n} ({fmt_ns(rows[n][k])} {unit}, mean {fmt_err(rows[n]['mean_abs'])})" for n in on) + ".")
     if "default" in fr:
-        s.append(f"**The default is on the front** ({mode}): no configuration is both at least as fast (within the "
-                 "noise) and at least as accurate.")
+        s.append(f"**The default is on the front** ({mode}, {axis.label}): no configuration is both at least as fast "
+                 "(within the tolerance) and at least as accurate.")
     else:
         parts = []
         for n in dom["default"]:
             r = rows[n]
-            dt = (r["ns_px"] / d["ns_px"] - 1) * 100
+            dt = (r[k] / d[k] - 1) * 100
             extra = ""
             if fmt_pow(r) != fmt_pow(d):
                 extra += f"; pow table {pow_words(r)} against {pow_words(d)}"
             if fmt_rsqrt(r["rsqrt_error"]) != fmt_rsqrt(d["rsqrt_error"]):
                 extra += f"; rsqrt relative error {fmt_rsqrt(r['rsqrt_error'])} against {fmt_rsqrt(d['rsqrt_error'])}"
-            tol = max(tol_floor, r["spread"], d["spread"])
-            how = ("faster" if r["ns_px"] < d["ns_px"] * (1 - tol) else "as fast within the noise") + " and " + (
-                "as accurate within the error tolerance" if equal_error(r["mean_abs"], d["mean_abs"]) else "more accurate")
-            parts.append(f"{n}, {how} (`{changed(n)}`: {fmt_ns(r['ns_px'])} ns/px, {dt:+.1f}%; mean {fmt_err(r['mean_abs'])} "
+            tol = max(axis.tol(n, mode), axis.tol("default", mode))
+            how = ("faster" if r[k] < d[k] * (1 - tol) else "as fast within the tolerance") + " and " + (
+                "as accurate within rounding luck" if equal_error(r, d) else "more accurate")
+            parts.append(f"{n}, {how} (`{changed(n)}`: {fmt_ns(r[k])} {unit}, {dt:+.1f}%; mean {fmt_err(r['mean_abs'])} "
                          f"against {fmt_err(d['mean_abs'])}; max {r['max_abs']} against {d['max_abs']}{extra}) — "
                          f"{described(n)}")
-        s.append(f"**The default is not on the front** ({mode}); it is dominated by: " + "; ".join(parts) + ".")
+        s.append(f"**The default is not on the front** ({mode}, {axis.label}); it is dominated by: " + "; ".join(parts) + ".")
     return "\n\n".join(s)
 
 

@@ -132,8 +132,9 @@ std::string stats_json(const ErrorStats& e) {
     char b[512];
     std::snprintf(b, sizeof b,
                   "{\"max_abs\": %d, \"mean_abs\": %.6g, \"psnr_db\": %.4f, \"share_over1\": %.6g, \"share_exact\": %.6g, "
-                  "\"covered_both\": %ld, \"only_test\": %ld, \"only_ref\": %ld}",
-                  e.max_abs, e.mean_abs, e.psnr_db, e.share_over1, e.share_exact, e.covered_both, e.only_test, e.only_ref);
+                  "\"covered_both\": %ld, \"only_test\": %ld, \"only_ref\": %ld, \"sum_abs\": %lld, \"sum_sq\": %lld}",
+                  e.max_abs, e.mean_abs, e.psnr_db, e.share_over1, e.share_exact, e.covered_both, e.only_test, e.only_ref,
+                  e.sum_abs, e.sum_sq);
     return b;
 }
 

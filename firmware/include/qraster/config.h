@@ -33,18 +33,27 @@
 #endif
 
 // Reciprocal square root: index bits of the seed table (2..12; the table has
-// 3 * 2^(bits - 2) entries) and Newton steps (0..3; 0 returns the seed).
+// 3 * 2^(bits - 2) entries) and Newton steps (0..3; 0 returns the seed). The
+// relative error is about 2^-bits from the table and 1.5 e^2 after each step:
+// 2^-15.4 with the defaults. One step is the default because the sweep
+// (docs/report.md) finds a second one changes no image of the s = 100 scene
+// beyond rounding luck while it costs 5% of phong's instructions per pixel.
+// The normalised vectors then come out slightly short, which lowers R.V: the
+// hard case PeakHighlightThroughNormalisation (tests/test_hard_cases.cpp)
+// bounds what that does to a Ks = 0.4 highlight at a quarter level for
+// s = 100 and one level for s = 1000.
 #ifndef QR_RSQRT_TABLE_BITS
 #define QR_RSQRT_TABLE_BITS 8
 #endif
 #ifndef QR_RSQRT_NEWTON
-#define QR_RSQRT_NEWTON 2
+#define QR_RSQRT_NEWTON 1
 #endif
 // 1: the Newton steps of rsqrt_q30 use 32x32->32 products only (what ARMv6-M
 // multiplies in one instruction; 64-bit products call __aeabi_lmul there).
 // The operands are cut to 16 bits, so the result keeps about 14 significant
 // bits (relative error below 2^-14) however many steps run. 0 (the default):
-// 64-bit products, about 1e-8 relative error with the default table and steps.
+// 64-bit products, 2^-15.4 relative error with the default table and one
+// step, about 1e-8 with two.
 #ifndef QR_RSQRT_32BIT
 #define QR_RSQRT_32BIT 0
 #endif
@@ -61,9 +70,12 @@
 // Error bound of the generated pow table, in thousandths of an 8-bit level of
 // a full-scale specular term (host/pow_table_gen.h's make_pow_table default):
 // the generator picks the largest power-of-two step whose exhaustive error
-// over every Q20 input stays within it. Smaller bounds give larger tables;
-// methods 0 and 1 end their table where x^s falls below a quarter level, so
-// bounds below about 250 cannot be met (make_pow_table throws).
+// over every Q20 input stays within it, and methods 0 and 1 end their table
+// where x^s falls below half the bound (at most a quarter level). Smaller
+// bounds give larger tables. 100 (170 entries for s = 100): the sweep finds
+// the phong image as close to the reference as with exact x^s (repeated
+// squaring) within rounding luck, where 450 (72 entries) adds 40% to the mean
+// error.
 #ifndef QR_POW_TABLE_ERROR_MILLI
-#define QR_POW_TABLE_ERROR_MILLI 450
+#define QR_POW_TABLE_ERROR_MILLI 100
 #endif

@@ -1,12 +1,13 @@
 // The specular power max(R.V, 0)^s as a precomputed table.
 //
 // The table is indexed by u = 1 - x (x = R.V as Q20), not by x: x^s only
-// differs from 0 by more than a quarter level for u < ln(1020)/s, so the
-// table covers just that interval, with a step of 2^step_shift Q20 units
-// chosen by the generator (host/pow_table_gen.cpp, run by the host's scene
-// conversion) from s so that linear interpolation stays within the error
-// bound. Its size is therefore set by the exponent, roughly 60 entries for
-// any s, and the interval it covers shrinks as s grows.
+// differs from 0 by more than c levels for u < ln(255/c)/s, so the table
+// covers just that interval (c: half the error bound, at most a quarter
+// level), with a step of 2^step_shift Q20 units chosen by the generator
+// (host/pow_table_gen.cpp, run by the host's scene conversion) from s so that
+// linear interpolation stays within the error bound. Its size is therefore
+// set by the bound, not by the exponent (170 entries for the default 0.1
+// level), and the interval it covers shrinks as s grows.
 //
 // QR_POW_METHOD (config.h) selects the lookup. With 3 the table is instead
 // indexed by x itself, uniform over all of [0, 1] (entry i at x = i *
