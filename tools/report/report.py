@@ -347,7 +347,7 @@ def plot(mode, rows, fronts, default, out_png, work, term, axis, which):
         return (r["ns_px_min"], r["ns_px_max"]) if key == "ns_px" else (r[key], r[key])
     # Points indistinguishable from the default (speed within the tolerance, mean
     # error within rounding luck) sit on top of it: they are counted, not labelled.
-    same = [n for n, r in rows.items() if n != default and n not in fronts
+    same = [n for n, r in rows.items() if n != default
             and abs(r[key] / d[key] - 1) <= max(axis.tol(n, mode), axis.tol(default, mode))
             and equal_error(r, d)]
     with open(dat, "w") as f:
@@ -367,7 +367,7 @@ def plot(mode, rows, fronts, default, out_png, work, term, axis, which):
         path = os.path.join(work, f"{mode}_front_labels{j}.dat")
         with open(path, "w") as f:
             for i, name in enumerate(front_sorted):
-                if i % 3 == j and name != default:
+                if i % 3 == j and name != default and name not in same:
                     f.write(f"\"{name}\" {rows[name][key]:.4f} {max(rows[name]['mean_abs'], floor):.6g}\n")
         frl.append(f'     "{path}" using 2:3:1 with labels left offset 0.8,{-0.9 - 1.0 * j:.1f} font "{font}" '
                    f'tc rgb "#1f5fbf" notitle, \\\n')
@@ -435,6 +435,8 @@ def main():
     t_start = time.time()
     started = datetime.datetime.now(datetime.timezone.utc)
     fingerprint = source_fingerprint()
+    # Before this run writes its own outputs (tracked files too).
+    args.dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
 
     points = POINTS
     if args.only:
@@ -677,7 +679,7 @@ def versus(rows, name, ref="default", key="ns_px"):
 def write_report(args, started, elapsed, build_s, points, measured, failed, rows, noise, fronts, dominated, plots,
                  bench, mcu, golden, load_before, load_after, tol_floor, term, sources_changed, axes, primary):
     rev = git("rev-parse", "--short", "HEAD") or "unknown"
-    dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
+    dirty = args.dirty
     d = rows["phong"]["default"]
     L = []
     w = L.append
