@@ -736,7 +736,7 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
       "sqrt(sum_a e^2 / n_a^2 + sum_b e^2 / n_b^2) (e: the per-sample errors, n: the samples; column ±2σ "
       "gives twice that against the default). "
       + (f"Instruction counts within {INSTR_TOL * 100:.1f}% count as equal. A second front over host ns/px "
-         "(column front host) treats as equal " if primary == "m3" else "Host times count as equal ")
+         "(column front host) treats times as equal " if primary == "m3" else "Host times count as equal ")
       + f"when closer than {tol_floor * 100:.1f}% (2%, or twice the median spread if larger) or than either "
       "configuration's spread.")
     w("")
