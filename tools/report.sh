@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # Regenerates docs/report.md and docs/report_{diffuse,gouraud,phong}.png: the
 # speed-against-error sweep (every configuration in tools/report/report.py's
-# POINTS built in build/sweep/<name> with QR_EXTRA_DEFINES, measured with
-# qraster_sweep_point), Google Benchmark of the default build, and
-# tools/bench_mcu.sh's output when that script exists.
-# Usage: bash tools/report.sh [--rounds N] [--reps N] [--only a,b] [--no-mcu] ...   (--help)
-# Needs cmake, a C++17 compiler, libbenchmark-dev, gnuplot-nox, python3 (tools/setup.sh).
+# POINTS built in build/sweep/<name> with QR_EXTRA_DEFINES and measured with
+# qraster_sweep_point; its firmware built for Cortex-M3 and M0 in
+# build/sweep-mcu/<cpu>/<name> and counted under QEMU: the speed axis of the
+# Pareto front), Google Benchmark of the default build, and tools/bench_mcu.sh.
+# About 18 minutes from scratch on 2 cores, 4 once the builds exist.
+# Usage: bash tools/report.sh [--rounds N] [--procs N] [--only a,b] [--no-mcu] ...   (--help)
+# Needs cmake, a C++17 compiler, libbenchmark-dev, gnuplot-nox, python3, arm-none-eabi-gcc and
+# qemu-system-arm (all installed by tools/setup.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 exec python3 tools/report/report.py "$@"

@@ -1,10 +1,14 @@
 #!/usr/bin/env python3
 """The speed-against-error sweep: builds every configuration of POINTS in its
 own directory (build/sweep/<name>, QR_EXTRA_DEFINES), measures it with
-qraster_sweep_point, and writes docs/report.md and docs/report_<mode>.png.
-Every figure in the report comes from this run. Run through tools/report.sh.
+qraster_sweep_point, builds its firmware for Cortex-M3 and M0
+(build/sweep-mcu/<cpu>/<name>) and counts its instructions under QEMU, and
+writes docs/report.md and docs/report_<mode>.png. Every figure in the report
+comes from this run. Run through tools/report.sh.
 
-Phases: build every point; errors (one run per point, deterministic);
+Phases: build every point (host, M3, M0); errors (one run per point,
+deterministic); instruction counts (one QEMU run per point and CPU,
+deterministic);
 timing (--procs processes of every point's program stay up in --serve mode,
 pinned to one CPU, and each of --rounds rounds asks each of them in a
 shuffled order for one frame of every pose and mode, so that a busy spell
@@ -386,7 +390,7 @@ def plot(mode, rows, fronts, default, out_png, work, term, axis, which):
         xlabel = "instructions per covered pixel, Cortex-M3 firmware under QEMU -icount (exact counts)"
     script = f"""
 set terminal {term} size 1100,750 font "{font}"
-set output "{out_png}"
+set output "{out_png}.tmp"
 set title "{title}"
 set xlabel "{xlabel}"
 set ylabel "mean |error| vs double reference (8-bit levels, log scale)"
@@ -407,7 +411,10 @@ plot "{dat}" using 2:3:4:5 with xerrorbars pt 7 ps 1 lc rgb "#808080" title "con
         f.write(script)
     r = subprocess.run(["gnuplot", gp], capture_output=True, text=True)
     if r.returncode != 0:
+        if os.path.exists(out_png + ".tmp"):
+            os.remove(out_png + ".tmp")
         raise RuntimeError("gnuplot: " + r.stderr.strip())
+    os.replace(out_png + ".tmp", out_png)  # the committed plot is replaced only by a complete one
 
 
 # ---------------------------------------------------------------- main
@@ -909,8 +916,9 @@ def write_report(args, started, elapsed, build_s, points, measured, failed, rows
             w("\n".join(text.splitlines()[1:]))
             w("```")
     w("")
-    with open(args.out, "w") as f:
+    with open(args.out + ".tmp", "w") as f:
         f.write("\n".join(L))
+    os.replace(args.out + ".tmp", args.out)  # never a half-written report
 
 
 def mcu_cells(r, key):
