@@ -217,6 +217,31 @@ void write_raw_gray4(const std::string& path, const std::vector<uint8_t>& gray4)
     }
 }
 
+// The outputs of one run as a set: each is written whole under a staging
+// name beside its target (FILE.new), and only once every one is written do
+// they replace their targets. A failure on the way (a full disk, a file size
+// limit) removes the staged files, so outputs of an earlier run stay as they
+// were rather than half of them being replaced.
+class StagedOutputs {
+public:
+    std::string stage(const std::string& path) {
+        staged_.push_back(path);
+        return path + ".new";
+    }
+    void commit() {
+        for (const auto& p : staged_)
+            if (std::rename((p + ".new").c_str(), p.c_str()) != 0)
+                throw std::runtime_error(p + ": cannot replace it with " + p + ".new (" + std::strerror(errno) + ")");
+        staged_.clear();
+    }
+    ~StagedOutputs() {
+        for (const auto& p : staged_) std::remove((p + ".new").c_str());
+    }
+
+private:
+    std::vector<std::string> staged_;
+};
+
 int render_cmd(const Options& o) {
     check_writable(o.out);
     check_writable(o.raw);
@@ -225,14 +250,18 @@ int render_cmd(const Options& o) {
     const auto c = convert(o, s);
     const qr::Shading sh = shading_of(o.mode);
     const SimFrame f = simulate(*c, sh, o.format, o.width, o.height);
+    StagedOutputs outputs;
+    // The PNG first: tests/test_cli.cpp makes the (larger) raw dump fail after it.
+    write_png(outputs.stage(o.out), f.width, f.height, f.rgb888.data());
     if (!o.raw.empty()) {
         const SimFrame f565 = o.format == PixelFormat::rgb565 ? f : simulate(*c, sh, PixelFormat::rgb565, o.width, o.height);
-        write_raw_rgb565_le(o.raw, f565.width, f565.height, f565.rgb565.data());
+        write_raw_rgb565_le(outputs.stage(o.raw), f565.width, f565.height, f565.rgb565.data());
     }
     if (!o.gray_raw.empty())
-        write_raw_gray4(o.gray_raw, o.format == PixelFormat::gray4 ? f.gray4
-                                                                   : simulate(*c, sh, PixelFormat::gray4, o.width, o.height).gray4);
-    write_png(o.out, f.width, f.height, f.rgb888.data());
+        write_raw_gray4(outputs.stage(o.gray_raw), o.format == PixelFormat::gray4
+                                                       ? f.gray4
+                                                       : simulate(*c, sh, PixelFormat::gray4, o.width, o.height).gray4);
+    outputs.commit();
     std::printf("%s: %s %dx%d, %u triangles drawn, %u px shaded\n", o.out.c_str(), mode_name(o.mode), f.width, f.height,
                 f.stats.rasterized, f.stats.shaded);
     return 0;

@@ -66,8 +66,9 @@ protected:
     }
     void TearDown() override { fs::remove_all(dir); }
 
-    CliRun run(const std::vector<std::string>& args) const {
-        std::string cmd = quote(QR_CLI_PATH);
+    // shell: commands run by /bin/sh before the program (exec'd), e.g. a ulimit.
+    CliRun run(const std::vector<std::string>& args, const std::string& shell = "") const {
+        std::string cmd = shell + quote(QR_CLI_PATH);
         for (const auto& a : args) cmd += " " + quote(a);
         const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
         cmd += " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
@@ -255,6 +256,31 @@ TEST_F(Cli, ExistingOutputsUntouchedByFailingRuns) {
         EXPECT_EQ(read_all(raw), raw_bytes) << "raw changed by: " << args[1] << " " << args.back();
     }
     expect_no_outputs({"tri.gltf", "bad.gltf", "good.png", "good.raw"});
+}
+
+// A write that fails after another output of the same run was written (here
+// a file size limit the PNG fits under and the raw dump does not): neither
+// output changes and no staged file is left. SIGXFSZ is ignored so that the
+// write fails with EFBIG instead of killing the program.
+TEST_F(Cli, AWriteFailingHalfwayLeavesEveryOutputAsItWas) {
+    const std::string png = path("good.png"), raw = path("good.raw");
+    ASSERT_EQ(run({"render", scene, "--out", png, "--raw", raw, "--size", "16x16"}).exit_code, 0);
+    const std::string png_bytes = read_all(png), raw_bytes = read_all(raw);
+    // 200x200: the raw dump is 80,000 B, the PNG of one triangle a few KB; the limit is 40,960 B.
+    const CliRun r = run({"render", scene, "--out", png, "--raw", raw, "--size", "200x200"},
+                         "trap '' XFSZ; ulimit -f 80; exec ");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("qraster: " + raw + ".new: write"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(read_all(png), png_bytes);
+    EXPECT_EQ(read_all(raw), raw_bytes);
+    expect_no_outputs({"tri.gltf", "good.png", "good.raw"});
+    // Without the limit the same run replaces both.
+    ASSERT_EQ(run({"render", scene, "--out", png, "--raw", raw, "--size", "200x200"}).exit_code, 0);
+    EXPECT_EQ(fs::file_size(raw), 200u * 200u * 2u);
+    EXPECT_NE(read_all(png), png_bytes);
+    expect_no_outputs({"tri.gltf", "good.png", "good.raw"});
 }
 
 }  // namespace
