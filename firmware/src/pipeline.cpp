@@ -346,6 +346,11 @@ struct Frame3 {
         int64_t d[3];
         for (int k = 0; k < 3; ++k) d[k] = mul_recip(h * wmax, s[k].rw);
         r.dplane = raster::make_plane(ps, d[0], d[1], d[2]);
+        int64_t dlo = d[0], dhi = d[0];
+        for (int k = 1; k < 3; ++k) dlo = d[k] < dlo ? d[k] : dlo, dhi = d[k] > dhi ? d[k] : dhi;
+        constexpr int64_t kDTwo = int64_t{2} << raster::kDFrac;
+        r.d_lo = static_cast<int32_t>(dlo < 1 ? 1 : dlo);
+        r.d_hi = static_cast<int32_t>(dhi > kDTwo - 1 ? kDTwo - 1 : dhi);
         // r = 1/D <= (1 + rho) / 2 with rho = w_max / w_min; keep r below 2^31.
         const int64_t rmax = mul_recip(wmax + wmin, recip(static_cast<uint64_t>(2 * wmin))) + 1;
         int rf = 28;

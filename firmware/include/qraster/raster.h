@@ -92,6 +92,7 @@ struct Rasterizer {
     int32_t a0[Shader::kVaryings];
     int steps;     // Newton steps, 0 = affine
     int r_frac;    // fraction bits of r = 1/D
+    int32_t d_lo, d_hi;  // D's range over the triangle (its vertex values), inside (0, 2) in Q28
 
     void draw(Target& t, const Uniforms& u, RenderStats& st) const {
         QR_PROFILE(kStagePixel);
@@ -140,8 +141,14 @@ struct Rasterizer {
                 v[k] = static_cast<int32_t>(vr[k] + var[k].gx * n + (1u << (kGuardBits - 1))) >> kGuardBits;
             return;
         }
-        // r = 1/D by Newton from 1: r <- r (2 - D r).
-        const int64_t d = static_cast<int32_t>(dr + dplane.gx * n);  // Q28
+        // r = 1/D by Newton from 1: r <- r (2 - D r), which converges only for
+        // 0 < D < 2. Inside the triangle D is a convex combination of its vertex
+        // values, but the plane's rounding can carry it a few units past them,
+        // and past 2 when w varies by a factor of thousands: hold it to their
+        // range (only ever a move towards the exact value).
+        int32_t dq = static_cast<int32_t>(dr + dplane.gx * n);  // Q28
+        dq = dq < d_lo ? d_lo : dq > d_hi ? d_hi : dq;
+        const int64_t d = dq;
         const int64_t one = int64_t{1} << r_frac;
         int64_t r = 2 * one - ((d * one) >> kDFrac);
         for (int i = 1; i < steps; ++i) r = (r * (2 * one - ((d * r) >> kDFrac))) >> r_frac;
