@@ -37,7 +37,7 @@
 // relative error is about 2^-bits from the table and 1.5 e^2 after each step:
 // 2^-15.4 with the defaults. One step is the default because the sweep
 // (docs/report.md) finds a second one changes no image of the s = 100 scene
-// beyond rounding luck while it costs 5% of phong's instructions per pixel.
+// beyond rounding luck while it costs 4% of phong's M3 instructions per pixel.
 // The normalised vectors then come out slightly short, which lowers R.V: the
 // hard case PeakHighlightThroughNormalisation (tests/test_hard_cases.cpp)
 // bounds what that does to a Ks = 0.4 highlight at a quarter level for
@@ -74,7 +74,7 @@
 // where x^s falls below half the bound (at most a quarter level). Smaller
 // bounds give larger tables. 100 (170 entries for s = 100): the sweep finds
 // the phong image as close to the reference as with exact x^s (repeated
-// squaring) within rounding luck, where 450 (72 entries) adds 40% to the mean
+// squaring) within rounding luck, where 450 (72 entries) adds 21% to the mean
 // error.
 #ifndef QR_POW_TABLE_ERROR_MILLI
 #define QR_POW_TABLE_ERROR_MILLI 100
