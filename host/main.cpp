@@ -117,15 +117,6 @@ Options parse(int argc, char** argv) {
     return o;
 }
 
-qr::Shading shading_of(Mode m) {
-    switch (m) {
-        case Mode::diffuse: return qr::Shading::diffuse;
-        case Mode::gouraud: return qr::Shading::gouraud;
-        case Mode::phong: break;
-    }
-    return qr::Shading::phong;
-}
-
 // Refuse before rendering, so a bad path leaves nothing behind: create the
 // "<path>.tmp" the atomic writers will use (access() would pass for root
 // where nothing can be created, e.g. /proc) and remove it again.

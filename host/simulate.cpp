@@ -13,6 +13,34 @@ SimFrame simulate(const ConvertedScene& scene, Shading shading, PixelFormat form
     return simulate_rgb888(scene, shading, width, height);
 }
 
+Shading shading_of(Mode mode) {
+    switch (mode) {
+        case Mode::diffuse: return Shading::diffuse;
+        case Mode::gouraud: return Shading::gouraud;
+        case Mode::phong: break;
+    }
+    return Shading::phong;
+}
+
+std::vector<Pose> accuracy_poses() {
+    std::vector<Pose> v;
+    const double rot[kAccuracyRotations][3] = {{0, 0, 0},   {0, 40, 0}, {0, 95, 0},    {0, 180, 0},
+                                               {0, 260, 0}, {25, 0, 0}, {-20, 60, 10}, {10, 140, -15}};
+    for (const auto& r : rot) {
+        Pose p;
+        p.rotate_deg = {r[0], r[1], r[2]};
+        v.push_back(p);
+    }
+    for (const glm::dvec3 l : {glm::dvec3(20, 30, 10), glm::dvec3(-25, 5, 20), glm::dvec3(0, 12, 30)}) {
+        Pose p;
+        p.rotate_deg = {0, 30, 0};
+        p.set_light = true;
+        p.light = l;
+        v.push_back(p);
+    }
+    return v;
+}
+
 void apply_pose(Scene& s, const Pose& p) {
     Node& mesh = s.nodes[s.mesh_node];
     const glm::dvec3 r = glm::radians(p.rotate_deg);

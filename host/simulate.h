@@ -6,6 +6,7 @@
 
 #include "convert.h"
 #include "qraster/pipeline.h"
+#include "reference.h"
 #include "scene.h"
 
 namespace qr::host {
@@ -26,6 +27,9 @@ struct SimFrame {
 // Throws std::runtime_error if the size is outside [1, kMaxTargetSize].
 SimFrame simulate(const ConvertedScene& scene, Shading shading, PixelFormat format, int width, int height);
 
+// The core's shading for a renderer mode (host/reference.h).
+Shading shading_of(Mode mode);
+
 // One per format, in simulate_<format>.cpp (the same source, another QR_PIXEL_FORMAT).
 SimFrame simulate_rgb565(const ConvertedScene&, Shading, int width, int height);
 SimFrame simulate_rgb888(const ConvertedScene&, Shading, int width, int height);
@@ -41,5 +45,12 @@ struct Pose {
     glm::dvec3 light{0.0};
 };
 void apply_pose(Scene& scene, const Pose& pose);
+
+// The poses the accuracy targets are asserted on (tests/test_modes.cpp) and
+// the sweep measures (tools/report): the scene as authored, 7 more rotations
+// of the mesh, then 3 light positions with the mesh turned 30 degrees about Y.
+// The first kAccuracyRotations move only the mesh.
+constexpr int kAccuracyRotations = 8;
+std::vector<Pose> accuracy_poses();
 
 }  // namespace qr::host

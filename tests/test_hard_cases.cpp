@@ -36,9 +36,7 @@ std::unique_ptr<ConvertedScene> material_scene(double shininess, double lc = 1.0
 
 ErrorStats against_reference(const Scene& s, Mode mode, int size, SimFrame* out = nullptr) {
     auto c = convert_scene(s);
-    const qr::Shading sh = mode == Mode::diffuse ? qr::Shading::diffuse
-                           : mode == Mode::gouraud ? qr::Shading::gouraud : qr::Shading::phong;
-    SimFrame f = simulate(*c, sh, PixelFormat::rgb888, size, size);
+    SimFrame f = simulate(*c, shading_of(mode), PixelFormat::rgb888, size, size);
     const RefImage r = render_reference(s, mode, size, size);
     std::vector<uint8_t> rgb;
     to_rgb888(r, rgb);

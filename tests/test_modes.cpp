@@ -19,38 +19,13 @@ namespace {
 
 using namespace qr::host;
 
-struct Case {
-    const char* name;
-    Pose pose;
-};
-
 ErrorStats error_of(const Scene& s, Mode mode, int size) {
     auto c = convert_scene(s);
-    const qr::Shading sh = mode == Mode::diffuse ? qr::Shading::diffuse
-                           : mode == Mode::gouraud ? qr::Shading::gouraud : qr::Shading::phong;
-    const SimFrame f = simulate(*c, sh, PixelFormat::rgb888, size, size);
+    const SimFrame f = simulate(*c, shading_of(mode), PixelFormat::rgb888, size, size);
     const RefImage r = render_reference(s, mode, size, size);
     std::vector<uint8_t> rgb;
     to_rgb888(r, rgb);
     return compare_images(size, size, f.rgb888, f.covered, rgb, r.covered);
-}
-
-std::vector<Case> poses() {
-    std::vector<Case> v;
-    const double rot[][3] = {{0, 0, 0}, {0, 40, 0}, {0, 95, 0}, {0, 180, 0}, {0, 260, 0}, {25, 0, 0}, {-20, 60, 10}, {10, 140, -15}};
-    for (const auto& r : rot) {
-        Pose p;
-        p.rotate_deg = {r[0], r[1], r[2]};
-        v.push_back({"rot", p});
-    }
-    for (const glm::dvec3 l : {glm::dvec3(20, 30, 10), glm::dvec3(-25, 5, 20), glm::dvec3(0, 12, 30)}) {
-        Pose p;
-        p.rotate_deg = {0, 30, 0};
-        p.set_light = true;
-        p.light = l;
-        v.push_back({"light", p});
-    }
-    return v;
 }
 
 class ModeAccuracy : public ::testing::TestWithParam<Mode> {};
@@ -58,11 +33,13 @@ class ModeAccuracy : public ::testing::TestWithParam<Mode> {};
 TEST_P(ModeAccuracy, WithinOneLevelOnEveryPose) {
     const Mode mode = GetParam();
     const Scene base = load_gltf_scene(qr::test::default_scene_path());
-    for (const Case& c : poses()) {
+    const std::vector<Pose> poses = accuracy_poses();
+    for (size_t k = 0; k < poses.size(); ++k) {
         Scene s = base;
-        apply_pose(s, c.pose);
+        apply_pose(s, poses[k]);
         const ErrorStats e = error_of(s, mode, 240);
-        SCOPED_TRACE(std::string(mode_name(mode)) + " " + c.name + " " + format_stats(e));
+        SCOPED_TRACE(std::string(mode_name(mode)) + (int(k) < kAccuracyRotations ? " rot " : " light ") + std::to_string(k) +
+                     " " + format_stats(e));
         EXPECT_GT(e.covered_both, 10000);
         EXPECT_LE(e.max_abs, 1);
         EXPECT_GE(e.psnr_db, mode == Mode::phong ? 55.0 : 58.0);

@@ -31,6 +31,7 @@
 #include "frame_runner.h"
 #include "gltf_scene.h"
 #include "reference.h"
+#include "simulate.h"
 
 #ifdef QR_BENCH_STAGES
 #include "host_profile.h"
@@ -48,10 +49,6 @@ using namespace qr::host;
 
 constexpr int kSize = 240;
 std::unique_ptr<ConvertedScene> g_scene;
-
-Shading shading_of(Mode m) {
-    return m == Mode::diffuse ? Shading::diffuse : m == Mode::gouraud ? Shading::gouraud : Shading::phong;
-}
 
 void set_frame_counters(benchmark::State& state, const RenderStats& st) {
     state.counters["covered_px"] = benchmark::Counter(st.shaded);

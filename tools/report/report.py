@@ -125,10 +125,18 @@ def build_point(name, defines, args, targets, logs):
 # for each CPU against that point's host build (its scene_to_c converts the
 # scene with the same switches), run under QEMU with -icount shift=0.
 MCU_CPUS = ["m3", "m0"]
-# The bunny rotations of tests/test_modes.cpp (the firmware renders rotations of
-# the mesh only, so the three light positions of the host sweep are not among them).
-MCU_POSES = "0,0,0;0,40,0;0,95,0;0,180,0;0,260,0;25,0,0;-20,60,10;10,140,-15"
 INSTR_TOL = 0.005  # instruction counts within 0.5% of each other count as equal
+
+
+def mcu_poses(args):
+    """The rotations among the sweep's poses (host/simulate.h's accuracy_poses(),
+    printed by the point's own program): the firmware moves the mesh only, so
+    the light positions of the host sweep are not among its poses."""
+    exe = os.path.join(args.build_root, "default", "tools", "qraster_sweep_point")
+    out = subprocess.run([exe, "--rotations"], capture_output=True, text=True)
+    if out.returncode != 0 or not out.stdout.strip():
+        raise RuntimeError(f"{exe} --rotations: exit {out.returncode}: {out.stderr.strip()}")
+    return out.stdout.strip()
 
 
 def build_mcu(name, defines, cpu, args, logs):
@@ -139,7 +147,7 @@ def build_mcu(name, defines, cpu, args, logs):
     if (cached_defines(d) or {}).get("QR_EXTRA_DEFINES") != want:
         rc = run(["cmake", "-S", ROOT, "-B", d, "-DCMAKE_TOOLCHAIN_FILE=" + os.path.join(ROOT, "cmake", "arm-none-eabi.cmake"),
                   "-DCMAKE_BUILD_TYPE=Release", "-DQR_MCU_CPU=cortex-" + cpu, "-DQR_BOARD=mps2-an385",
-                  "-DQR_PIXEL_FORMAT=RGB565", "-DQR_PIPELINE_FORMATS=RGB565", "-DQR_FIRMWARE_POSES=" + MCU_POSES,
+                  "-DQR_PIXEL_FORMAT=RGB565", "-DQR_PIPELINE_FORMATS=RGB565", "-DQR_FIRMWARE_POSES=" + args.mcu_poses,
                   "-DQR_HOST_BUILD_DIR=" + os.path.join(args.build_root, name), "-DQR_EXTRA_DEFINES=" + want], logf)
         if rc != 0:
             return False, logf
@@ -468,6 +476,8 @@ def main():
         if not args.no_mcu:
             targets += ["scene_to_c", "qraster"]  # what the firmware build of this point uses
         ok, logf = build_point(name, defines, args, targets, logs)
+        if ok and name == "default" and not args.no_mcu:  # the default is built first
+            args.mcu_poses = mcu_poses(args)
         for cpu in ([] if args.no_mcu or not ok else MCU_CPUS):
             ok, logf = build_mcu(name, defines, cpu, args, logs)
             if not ok:

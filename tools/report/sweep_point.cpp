@@ -1,7 +1,7 @@
 // qraster_sweep_point: one point of the speed-against-error sweep. The build
 // configuration is the point (QR_EXTRA_DEFINES, tools/report.sh); this
-// program renders the default scene and ten more poses (the rotations and
-// light positions of tests/test_modes.cpp) in each mode and prints one JSON
+// program renders the default scene and ten more poses (host/simulate.h's
+// accuracy_poses(), as tests/test_modes.cpp) in each mode and prints one JSON
 // line per mode:
 //
 //   speed   host time per frame (clear + render, RGB565, 240x240) as the
@@ -23,6 +23,9 @@
 //           image, and the double reference of the same mode, i.e. what
 //           per-vertex lighting itself costs, with and without the integer
 //           arithmetic
+//
+// --rotations prints the rotations among those poses instead ("X,Y,Z;..."),
+// for the firmware builds of the sweep (QR_FIRMWARE_POSES).
 //
 // Usage: qraster_sweep_point --name NAME [--reps N] [--no-errors] [--no-timing] [--serve] [--scene FILE]
 #include <time.h>
@@ -57,29 +60,6 @@ using namespace qr::host;
 
 constexpr int kSize = 240;
 const Mode kModes[] = {Mode::diffuse, Mode::gouraud, Mode::phong};
-
-Shading shading_of(Mode m) {
-    return m == Mode::diffuse ? Shading::diffuse : m == Mode::gouraud ? Shading::gouraud : Shading::phong;
-}
-
-// The poses of tests/test_modes.cpp; the first is the default scene.
-std::vector<Pose> poses() {
-    std::vector<Pose> v;
-    const double rot[][3] = {{0, 0, 0}, {0, 40, 0}, {0, 95, 0}, {0, 180, 0}, {0, 260, 0}, {25, 0, 0}, {-20, 60, 10}, {10, 140, -15}};
-    for (const auto& r : rot) {
-        Pose p;
-        p.rotate_deg = {r[0], r[1], r[2]};
-        v.push_back(p);
-    }
-    for (const glm::dvec3 l : {glm::dvec3(20, 30, 10), glm::dvec3(-25, 5, 20), glm::dvec3(0, 12, 30)}) {
-        Pose p;
-        p.rotate_deg = {0, 30, 0};
-        p.set_light = true;
-        p.light = l;
-        v.push_back(p);
-    }
-    return v;
-}
 
 double thread_cpu_ns() {
     timespec ts;
@@ -141,7 +121,7 @@ std::string stats_json(const ErrorStats& e) {
 struct Options {
     std::string name, scene = QR_DEFAULT_SCENE;
     int reps = 15;
-    bool errors = true, timing = true, serve = false;
+    bool errors = true, timing = true, serve = false, rotations = false;
 };
 
 Options parse(int argc, char** argv) {
@@ -158,10 +138,11 @@ Options parse(int argc, char** argv) {
         else if (a == "--no-errors") o.errors = false;
         else if (a == "--no-timing") o.timing = false;
         else if (a == "--serve") o.serve = true;
+        else if (a == "--rotations") o.rotations = true;
         else throw std::runtime_error("unknown option '" + a + "' (usage: qraster_sweep_point --name NAME [--reps N] "
-                                      "[--no-errors] [--no-timing] [--serve] [--scene FILE])");
+                                      "[--no-errors] [--no-timing] [--serve] [--scene FILE], or --rotations)");
     }
-    if (o.name.empty()) throw std::runtime_error("--name NAME is required");
+    if (o.name.empty() && !o.rotations) throw std::runtime_error("--name NAME is required");
     return o;
 }
 
@@ -198,10 +179,19 @@ std::string samples_json(const std::vector<std::vector<double>>& v, size_t from)
 }
 
 int run(const Options& o) {
+    if (o.rotations) {
+        const std::vector<Pose> poses = accuracy_poses();
+        for (int k = 0; k < kAccuracyRotations; ++k) {
+            const glm::dvec3 r = poses[k].rotate_deg;
+            std::printf("%s%g,%g,%g", k ? ";" : "", r.x, r.y, r.z);
+        }
+        std::printf("\n");
+        return 0;
+    }
     const Scene base = load_gltf_scene(o.scene);
     std::vector<Scene> scenes;
     std::vector<std::unique_ptr<ConvertedScene>> conv;
-    for (const Pose& p : poses()) {
+    for (const Pose& p : accuracy_poses()) {
         Scene s = base;
         apply_pose(s, p);
         conv.push_back(convert_scene(s));
