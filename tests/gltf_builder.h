@@ -1,6 +1,7 @@
 // Builds small glTF 2.0 files (.gltf with an external or data: buffer, .glb)
 // for the loader and bad-input tests.
 #pragma once
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "gltf_scene.h"
 #include "scene.h"
 
 namespace qr::test {
@@ -156,6 +158,18 @@ inline std::string all_notices(const qr::host::Scene& s) {
     std::string out;
     for (const auto& n : s.notices) out += "\n  " + n;
     return out;
+}
+
+// The SceneError message of loading a file (checked to be one line), or a
+// marker when it loads.
+inline std::string load_error(const std::string& path) {
+    try {
+        qr::host::load_gltf_scene(path);
+    } catch (const qr::host::SceneError& e) {
+        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+        return e.what();
+    }
+    return "(loaded without error)";
 }
 
 }  // namespace qr::test

@@ -26,6 +26,7 @@
 #include "reference.h"
 #include "scene.h"
 #include "simulate.h"
+#include "test_dir.h"
 #include "test_scenes.h"
 
 namespace {
@@ -36,35 +37,10 @@ using qr::host::Scene;
 
 using namespace qr::test;
 
-class BadInput : public ::testing::Test {
+class BadInput : public TestDir {
 protected:
-    void SetUp() override {
-        dir = fs::path(::testing::TempDir()) /
-              ("qr_bad_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-               std::to_string(getpid()));
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    void TearDown() override {
-        std::error_code ec;
-        fs::permissions(dir, fs::perms::owner_all, fs::perm_options::add, ec);
-        fs::remove_all(dir, ec);
-    }
-    fs::path file(const std::string& name) const { return dir / name; }
-
-    fs::path dir;
+    BadInput() : TestDir("qr_bad_") {}
 };
-
-// The SceneError message (one line), or a marker when loading succeeds.
-std::string load_error(const std::string& path) {
-    try {
-        qr::host::load_gltf_scene(path);
-    } catch (const qr::host::SceneError& e) {
-        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
-        return e.what();
-    }
-    return "(loaded without error)";
-}
 
 // The ConvertError message (one line), or a marker when converting succeeds.
 std::string convert_error(const Scene& s) {

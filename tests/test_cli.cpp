@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "image.h"
+#include "test_dir.h"
 
 namespace {
 
@@ -53,18 +54,14 @@ const char* kTriangleGltf =
     R"("buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,)"
     R"(AACAvwAAgL8AAAAAAACAPwAAgL8AAAAAAAAAAAAAgD8AAAAA"}]})";
 
-class Cli : public ::testing::Test {
+class Cli : public qr::test::TestDir {
 protected:
+    Cli() : TestDir("qr_cli_") {}
     void SetUp() override {
-        dir = fs::path(::testing::TempDir()) /
-              ("qr_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-               std::to_string(getpid()));
-        fs::remove_all(dir);
-        fs::create_directories(dir);
+        TestDir::SetUp();
         scene = (dir / "tri.gltf").string();
         write_all(scene, kTriangleGltf);
     }
-    void TearDown() override { fs::remove_all(dir); }
 
     // shell: commands run by /bin/sh before the program (exec'd), e.g. a ulimit.
     CliRun run(const std::vector<std::string>& args, const std::string& shell = "") const {
@@ -91,7 +88,6 @@ protected:
         }
     }
 
-    fs::path dir;
     std::string scene;
 };
 

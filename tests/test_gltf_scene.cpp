@@ -2,6 +2,7 @@
 #include "gltf_builder.h"
 #include "gltf_scene.h"
 #include "scene.h"
+#include "test_dir.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -26,31 +27,10 @@ using qr::host::Scene;
 
 using namespace qr::test;
 
-class GltfScene : public ::testing::Test {
+class GltfScene : public TestDir {
 protected:
-    void SetUp() override {
-        dir = fs::path(::testing::TempDir()) /
-              ("qr_gltf_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-               std::to_string(getpid()));  // unique even when two builds run their tests at once
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    void TearDown() override { fs::remove_all(dir); }
-    fs::path file(const std::string& name) const { return dir / name; }
-
-    fs::path dir;
+    GltfScene() : TestDir("qr_gltf_") {}
 };
-
-// The SceneError message, or a marker when loading succeeds.
-std::string error_of(const std::string& path) {
-    try {
-        qr::host::load_gltf_scene(path);
-    } catch (const qr::host::SceneError& e) {
-        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
-        return e.what();
-    }
-    return "(loaded without error)";
-}
 
 void expect_near(glm::dvec3 a, glm::dvec3 b, double tol = 1e-12) {
     EXPECT_NEAR(a.x, b.x, tol);
@@ -397,16 +377,16 @@ TEST_F(GltfScene, BunnyAsset) {
 
 TEST_F(GltfScene, ErrorEmptyFile) {
     write_text(file("empty.gltf"), "");
-    EXPECT_EQ(error_of(file("empty.gltf").string()), file("empty.gltf").string() + ": file: empty file (0 bytes)");
+    EXPECT_EQ(load_error(file("empty.gltf").string()), file("empty.gltf").string() + ": file: empty file (0 bytes)");
 }
 
 TEST_F(GltfScene, ErrorMissingFile) {
-    EXPECT_EQ(error_of(file("none.gltf").string()), file("none.gltf").string() + ": file: no such file");
+    EXPECT_EQ(load_error(file("none.gltf").string()), file("none.gltf").string() + ": file: no such file");
 }
 
 TEST_F(GltfScene, ErrorInvalidJson) {
     write_text(file("bad.gltf"), "{\"asset\": {\"version\": \"2.0\"},\n \"nodes\": [");
-    const std::string e = error_of(file("bad.gltf").string());
+    const std::string e = load_error(file("bad.gltf").string());
     EXPECT_EQ(e.rfind(file("bad.gltf").string() + ": JSON: [json.exception.parse_error.101] parse error at line 2", 0),
               0u)
         << e;
@@ -418,14 +398,14 @@ TEST_F(GltfScene, ErrorTruncatedGlb) {
     const size_t full = bytes.size();
     bytes.resize(full - 10);
     write_bytes(file("t.glb"), bytes);
-    EXPECT_EQ(error_of(file("t.glb").string()),
+    EXPECT_EQ(load_error(file("t.glb").string()),
               file("t.glb").string() + ": GLB header: truncated: the header declares " + std::to_string(full) +
                   " bytes, the file has " + std::to_string(full - 10));
 }
 
 TEST_F(GltfScene, ErrorGlbShorterThanHeader) {
     write_bytes(file("t.glb"), {'g', 'l', 'T', 'F', 2, 0});
-    EXPECT_EQ(error_of(file("t.glb").string()),
+    EXPECT_EQ(load_error(file("t.glb").string()),
               file("t.glb").string() + ": GLB header: truncated: 6 bytes, the header needs 12");
 }
 
@@ -435,7 +415,7 @@ TEST_F(GltfScene, ErrorGlbBadChunkLength) {
     bytes[12] = bytes[13] = bytes[14] = 0xff;  // JSON chunk length 0x??ffffff
     bytes[15] = 0x00;
     write_bytes(file("c.glb"), bytes);
-    EXPECT_EQ(error_of(file("c.glb").string()), file("c.glb").string() + ": GLB chunk 0: bad chunk length 16777215: " +
+    EXPECT_EQ(load_error(file("c.glb").string()), file("c.glb").string() + ": GLB chunk 0: bad chunk length 16777215: " +
                                                     std::to_string(bytes.size() - 20) + " bytes follow its header");
 }
 
@@ -446,7 +426,7 @@ TEST_F(GltfScene, ErrorIndexOutOfRange) {
                         primitive(pos, g.indices<uint32_t>({0, 1, 7}, kUInt))}));
     g.node({{"name", "tri"}, {"mesh", 0}});
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path), path + ": meshes[0].primitives[1].indices: index 7 out of range (3 vertices)");
+    EXPECT_EQ(load_error(path), path + ": meshes[0].primitives[1].indices: index 7 out of range (3 vertices)");
 }
 
 TEST_F(GltfScene, ErrorAccessorOverrunsItsView) {
@@ -454,7 +434,7 @@ TEST_F(GltfScene, ErrorAccessorOverrunsItsView) {
     g.doc["accessors"][0]["count"] = 4;  // the view holds 3 VEC3
     const std::string path = g.write(file("x.gltf"));
     EXPECT_EQ(
-        error_of(path),
+        load_error(path),
         path +
             ": accessors[0]: 4 elements of 12 bytes, stride 12, from byteOffset 0 overrun bufferViews[0] (36 bytes)");
 }
@@ -463,14 +443,14 @@ TEST_F(GltfScene, ErrorViewOverrunsBuffer) {
     Gltf g = triangle_scene();
     g.doc["bufferViews"][1]["byteLength"] = 100;
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path), path + ": bufferViews[1]: byteOffset 36 + byteLength 100 overruns buffers[0] (42 bytes)");
+    EXPECT_EQ(load_error(path), path + ": bufferViews[1]: byteOffset 36 + byteLength 100 overruns buffers[0] (42 bytes)");
 }
 
 TEST_F(GltfScene, ErrorStrideSmallerThanElement) {
     Gltf g = triangle_scene();
     g.doc["bufferViews"][0]["byteStride"] = 8;
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path),
+    EXPECT_EQ(load_error(path),
               path + ": bufferViews[0].byteStride: stride 8 is smaller than the 12-byte elements of accessors[0]");
 }
 
@@ -478,7 +458,7 @@ TEST_F(GltfScene, ErrorFloatIndices) {
     Gltf g = triangle_scene();
     g.doc["accessors"][1]["componentType"] = kFloat;
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path),
+    EXPECT_EQ(load_error(path),
               path +
                   ": meshes[0].primitives[0].indices: accessors[1] has component type FLOAT; indices must "
                   "be UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
@@ -488,7 +468,7 @@ TEST_F(GltfScene, ErrorPointsPrimitive) {
     Gltf g = triangle_scene();
     g.doc["meshes"][0]["primitives"][0]["mode"] = 0;
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path), path +
+    EXPECT_EQ(load_error(path), path +
                                   ": meshes[0].primitives[0]: mode POINTS (0) is not supported: only TRIANGLES, "
                                   "TRIANGLE_STRIP and TRIANGLE_FAN");
 }
@@ -499,7 +479,7 @@ TEST_F(GltfScene, ErrorTriangleCountNotMultipleOfThree) {
     g.mesh(json::array({primitive(pos)}));
     g.node({{"name", "tri"}, {"mesh", 0}});
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path),
+    EXPECT_EQ(load_error(path),
               path + ": meshes[0].primitives[0]: 4 indices do not form whole triangles (not a multiple of 3)");
 }
 
@@ -509,7 +489,7 @@ TEST_F(GltfScene, ErrorNanPosition) {
     g.mesh(json::array({primitive(pos)}));
     g.node({{"name", "tri"}, {"mesh", 0}});
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path),
+    EXPECT_EQ(load_error(path),
               path + ": meshes[0].primitives[0].attributes.POSITION: accessors[0] element 1 is not finite (1, nan, 0)");
 }
 
@@ -518,7 +498,7 @@ TEST_F(GltfScene, ErrorInfiniteNormal) {
     g.doc["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] =
         g.vec3({0, 0, 1, 0, 0, 1, 0, 0, std::numeric_limits<float>::infinity()});
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path),
+    EXPECT_EQ(load_error(path),
               path + ": meshes[0].primitives[0].attributes.NORMAL: accessors[2] element 2 is not finite (0, 0, inf)");
 }
 
@@ -527,7 +507,7 @@ TEST_F(GltfScene, ErrorOnlyDegenerateTriangles) {
     g.mesh(json::array({primitive(g.vec3({0, 0, 0, 1, 0, 0, 2, 0, 0}))}));
     g.node({{"name", "line"}, {"mesh", 0}});
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path), path + ": meshes[0]: no triangles left after dropping 1 degenerate triangle");
+    EXPECT_EQ(load_error(path), path + ": meshes[0]: no triangles left after dropping 1 degenerate triangle");
 }
 
 TEST_F(GltfScene, ErrorUriWithDotDot) {
@@ -537,12 +517,12 @@ TEST_F(GltfScene, ErrorUriWithDotDot) {
     g.doc["buffers"] = json::array({g.buffer("../outside.bin")});
     write_text(file("sub/x.gltf"), g.doc.dump());
     const std::string path = file("sub/x.gltf").string();
-    EXPECT_EQ(error_of(path), path +
+    EXPECT_EQ(load_error(path), path +
                                   ": buffers[0].uri: \"../outside.bin\" has a '..' component; only files inside the "
                                   "scene file's folder are read");
     g.doc["buffers"] = json::array({g.buffer("%2e%2E/outside.bin")});  // tinygltf decodes %XX
     write_text(file("sub/x.gltf"), g.doc.dump());
-    EXPECT_EQ(error_of(path),
+    EXPECT_EQ(load_error(path),
               path +
                   ": buffers[0].uri: \"%2e%2E/outside.bin\" has a '..' component; only files inside the "
                   "scene file's folder are read");
@@ -555,7 +535,7 @@ TEST_F(GltfScene, ErrorAbsoluteUri) {
     g.doc["buffers"] = json::array({g.buffer(bin)});
     write_text(file("x.gltf"), g.doc.dump());
     EXPECT_EQ(
-        error_of(file("x.gltf").string()),
+        load_error(file("x.gltf").string()),
         file("x.gltf").string() + ": buffers[0].uri: \"" + bin +
             "\" is an absolute path or has a URI scheme; only relative paths inside the scene file's folder are read");
 }
@@ -568,7 +548,7 @@ TEST_F(GltfScene, ErrorUriThroughSymlinkOutside) {
     g.doc["buffers"] = json::array({g.buffer("link.bin")});
     write_text(file("sub/x.gltf"), g.doc.dump());
     const std::string path = file("sub/x.gltf").string();
-    EXPECT_EQ(error_of(path),
+    EXPECT_EQ(load_error(path),
               path + ": buffers[0].uri: \"link.bin\" resolves outside the scene file's folder (symbolic link?)");
 }
 
@@ -577,14 +557,14 @@ TEST_F(GltfScene, ErrorHugeByteLength) {
     const std::string path = g.write_embedded(file("x.gltf"));
     g.doc["buffers"][0]["byteLength"] = 300000000;
     write_text(path, g.doc.dump());
-    EXPECT_EQ(error_of(path), path + ": buffers[0].byteLength: 300000000 bytes exceeds the limit of 256 MiB");
+    EXPECT_EQ(load_error(path), path + ": buffers[0].byteLength: 300000000 bytes exceeds the limit of 256 MiB");
 }
 
 TEST_F(GltfScene, ErrorScaleOnNonMeshNode) {
     Gltf g = triangle_scene();
     g.doc["nodes"][0]["scale"] = {2, 2, 2};
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path),
+    EXPECT_EQ(load_error(path),
               path +
                   ": nodes[0]: scale (2, 2, 2) on node \"scene\": only the mesh node, without children, may "
                   "be scaled (frames are rigid)");
@@ -595,7 +575,7 @@ TEST_F(GltfScene, ErrorMessageEscapesControlCharactersFromTheFile) {
     g.doc["nodes"][0]["scale"] = {2, 2, 2};
     g.doc["nodes"][0]["name"] = "evil\x1b[31m\nname";
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path), path +
+    EXPECT_EQ(load_error(path), path +
                                   ": nodes[0]: scale (2, 2, 2) on node \"evil\\x1b[31m; name\": only the mesh node, "
                                   "without children, may be scaled (frames are rigid)");
 }
@@ -604,7 +584,7 @@ TEST_F(GltfScene, ErrorNonRigidMatrixOnNonMeshNode) {
     Gltf g = triangle_scene();
     g.doc["nodes"][0]["matrix"] = {2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path),
+    EXPECT_EQ(load_error(path),
               path +
                   ": nodes[0].matrix: is not rigid (orthonormal within 1e-6); only the mesh node without "
                   "children may be scaled");
@@ -617,7 +597,7 @@ TEST_F(GltfScene, ErrorOrthographicCamera) {
     g.doc["nodes"][0]["children"] = {1, 2};
     g.node({{"name", "cam"}, {"camera", 0}});
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path),
+    EXPECT_EQ(load_error(path),
               path + ": cameras[0]: orthographic camera (node \"cam\") is not supported: perspective only");
 }
 
@@ -626,7 +606,7 @@ TEST_F(GltfScene, ErrorShininessOutOfRange) {
     g.doc["meshes"][0]["primitives"][0]["material"] = 0;
     g.doc["materials"] = json::array({json{{"extras", {{"phong", {{"shininess", 0.5}}}}}}});
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path), path + ": materials[0].extras.phong.shininess: 0.5 is not in [1, 10000]");
+    EXPECT_EQ(load_error(path), path + ": materials[0].extras.phong.shininess: 0.5 is not in [1, 10000]");
 }
 
 TEST_F(GltfScene, ErrorNegativeAmbient) {
@@ -634,7 +614,7 @@ TEST_F(GltfScene, ErrorNegativeAmbient) {
     g.doc["meshes"][0]["primitives"][0]["material"] = 0;
     g.doc["materials"] = json::array({json{{"extras", {{"phong", {{"ambient", {0.1, -0.2, 0.3}}}}}}}});
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path),
+    EXPECT_EQ(load_error(path),
               path + ": materials[0].extras.phong.ambient: colour (0.1, -0.2, 0.3) must be finite and >= 0");
 }
 
@@ -642,14 +622,14 @@ TEST_F(GltfScene, ErrorNodeCycle) {
     Gltf g = triangle_scene();
     g.doc["nodes"][1]["children"] = {0};
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path), path + ": nodes[0]: is reached twice in the hierarchy (cycle or shared child)");
+    EXPECT_EQ(load_error(path), path + ": nodes[0]: is reached twice in the hierarchy (cycle or shared child)");
 }
 
 TEST_F(GltfScene, ErrorNoMesh) {
     Gltf g = triangle_scene();
     g.doc["nodes"][0].erase("children");
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(error_of(path), path + ": scenes[0]: no node of the scene has a mesh");
+    EXPECT_EQ(load_error(path), path + ": scenes[0]: no node of the scene has a mesh");
 }
 
 }  // namespace
