@@ -153,7 +153,7 @@ struct FrameJob {
                                  {static_cast<int32_t>((c[2].depth << raster::kDepthStep) + kHalfDepth)}};
         raster::Plane depth;
         const int32_t* zc[3] = {z[0], z[1], z[2]};
-        raster::make_planes(s, zc, 0, 1, &depth);
+        raster::make_planes<1>(s, zc, 0, &depth);
         dispatch(s, c, depth, corners, tri, variant, Int<0>());
     }
 
@@ -171,13 +171,28 @@ struct FrameJob {
                 raster::traverse<F>(s, c, depth, planes, const_of<V>(tri), u, target, st);
             } else {
                 raster::Plane planes[F::kVaryings > 0 ? F::kVaryings : 1];
-                for (int g = 0, first = 0; g < F::kGroups; first += F::kGroupSize[g], ++g)
-                    raster::make_planes(s, corners.v, first, F::kGroupSize[g], planes + first);
+                plane_groups<F>(s, corners, planes, Int<0>());
                 QR_PROFILE(kStagePixel);
                 raster::traverse<F>(s, c, depth, planes, const_of<V>(tri), u, target, st);
             }
             QR_PROFILE(kStageSetup);
         }
+    }
+
+    // make_planes for the fragment program's groups G on.
+    template <class F, int G>
+    static void plane_groups(const raster::Setup& s, const Corners& corners, raster::Plane* planes, Int<G>) {
+        if constexpr (G < F::kGroups) {
+            constexpr int first = group_first<F>(G);
+            raster::make_planes<F::kGroupSize[G]>(s, corners.v, first, planes + first);
+            plane_groups<F>(s, corners, planes, Int<G + 1>());
+        }
+    }
+    template <class F>
+    static constexpr int group_first(int g) {
+        int first = 0;
+        for (int k = 0; k < g; ++k) first += F::kGroupSize[k];
+        return first;
     }
 
     template <int V>

@@ -104,23 +104,29 @@ bool setup_triangle(Corner c[3], int rows_lo, int rows_hi, int width, Setup& s, 
 // The planes of `count` attributes with corner values v[0..2][first ..]
 // (|v_k - v_0| < 2^30), one shift for the group: for attributes that share a
 // scale (the three colour channels, a vector's components).
-inline void make_planes(const Setup& s, const int32_t* const v[3], int first, int count, Plane* out) {
+template <int kCount>
+inline void make_planes(const Setup& s, const int32_t* const v[3], int first, Plane* out) {
+    const int32_t* const v0 = v[0] + first;
+    const int32_t* const v1 = v[1] + first;
+    const int32_t* const v2 = v[2] + first;
+    int32_t d1[kCount], d2[kCount];
     uint32_t m = 0;
-    for (int j = first; j < first + count; ++j) {
-        const int32_t d1 = v[1][j] - v[0][j], d2 = v[2][j] - v[0][j];
-        m |= static_cast<uint32_t>(d1 < 0 ? -d1 : d1) | static_cast<uint32_t>(d2 < 0 ? -d2 : d2);
+    for (int j = 0; j < kCount; ++j) {
+        d1[j] = v1[j] - v0[j], d2[j] = v2[j] - v0[j];
+        m |= static_cast<uint32_t>(d1[j] < 0 ? -d1[j] : d1[j]) | static_cast<uint32_t>(d2[j] < 0 ? -d2[j] : d2[j]);
     }
     const int len = bit_length(m);
     const int shift = len > 15 ? len - 15 : 0;  // <= 15
     const int gs = shift - s.a_exp;
-    for (int j = first; j < first + count; ++j) {
-        Plane& p = out[j - first];
-        p.base = v[0][j];
-        p.d1 = (v[1][j] - v[0][j]) >> shift;
-        p.d2 = (v[2][j] - v[0][j]) >> shift;
+    const int32_t a1 = s.a1, a2 = s.a2;
+    for (int j = 0; j < kCount; ++j) {
+        Plane& p = out[j];
+        p.base = v0[j];
+        p.d1 = d1[j] >> shift;
+        p.d2 = d2[j] >> shift;
         p.row_shift = 15 - shift;
         // gx = a1 D1 + a2 D2 2^-a_exp = (a1 d1 + a2 d2) 2^(shift - a_exp), modulo 2^32
-        const int32_t g = s.a1 * p.d1 + s.a2 * p.d2;  // |g| < 2^30
+        const int32_t g = a1 * p.d1 + a2 * p.d2;  // |g| < 2^30
         p.gx = gs >= 0 ? (gs > 31 ? 0u : static_cast<uint32_t>(g) << gs)
                        : static_cast<uint32_t>(gs < -31 ? g >> 31 : g >> -gs);
     }
