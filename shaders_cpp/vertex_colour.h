@@ -128,7 +128,12 @@ struct ColourTriangle {
             out.v[0] = c[0], out.v[1] = c[1], out.v[2] = c[2];
             return 0;
         }
-        // Perspective: r_k = w_0 / w_k, normalised so that D lies in [1 - e, 1 + e].
+        return perspective_setup(t, c, dmax, out);
+    }
+
+    // Perspective: the rare case, out of line so the affine test stays small.
+    __attribute__((noinline)) int perspective_setup(const TriangleIn& t, const int32_t* const c[3], int32_t dmax, Corners& out) {
+        // r_k = w_0 / w_k, normalised so that D lies in [1 - e, 1 + e].
         int32_t r[3], rmin = 1 << 14, rmax = 1 << 14;
         r[0] = 1 << 14;
         for (int k = 1; k < 3; ++k) {
@@ -137,10 +142,20 @@ struct ColourTriangle {
             rmax = r[k] > rmax ? r[k] : rmax;
         }
         const int64_t rs = static_cast<int64_t>(rmin) + rmax;  // D = 2 r / (rmin + rmax)
+        // The bunny's case in 32x32 products (weights below 2^28, colour
+        // differences below 2^27): the same bits as the 64-bit form below.
+        const bool small = rs < (1 << 29) && dmax < (1 << 27);
+        const Recip rd = small ? recip(static_cast<uint32_t>(rs)) : Recip{0, 0};
         for (int k = 0; k < 3; ++k) {
-            const int64_t q = (static_cast<int64_t>(r[k]) << 29) / rs;  // Q28
-            for (int ch = 0; ch < 3; ++ch) out.buf[k][ch] = static_cast<int32_t>((q * (c[k][ch] - c[0][ch])) >> 29);
-            out.buf[k][3] = static_cast<int32_t>(q);
+            if (small) {
+                const int32_t q = static_cast<int32_t>(div_by_recip(static_cast<uint32_t>(r[k]), 29, static_cast<uint32_t>(rs), rd));
+                for (int ch = 0; ch < 3; ++ch) out.buf[k][ch] = smul_hi(q, (c[k][ch] - c[0][ch]) * 8);  // (q d) >> 29
+                out.buf[k][3] = q;
+            } else {
+                const int64_t q = (static_cast<int64_t>(r[k]) << 29) / rs;  // Q28
+                for (int ch = 0; ch < 3; ++ch) out.buf[k][ch] = static_cast<int32_t>((q * (c[k][ch] - c[0][ch])) >> 29);
+                out.buf[k][3] = static_cast<int32_t>(q);
+            }
             out.v[k] = out.buf[k];
         }
         for (int ch = 0; ch < 3; ++ch) perspective.c0[ch] = c[0][ch];
@@ -156,9 +171,15 @@ struct ColourTriangle {
         }
         // e = (rmax - rmin) / (rmax + rmin) as Q30; n steps leave dmax e^(2^n),
         // kept within a sixteenth of a level (2^12 in Q16 levels).
-        uint64_t e = static_cast<uint64_t>(((static_cast<int64_t>(rmax) - rmin) << 30) / rs);
         int n = 1;
-        for (e = (e * e) >> 30; n < 30 && (static_cast<uint64_t>(dmax) * e) >> 30 > (1u << 12); ++n) e = (e * e) >> 30;
+        if (small) {  // e <= 2^30: e^2 >> 30 = umul_hi(2 e, 2 e), (dmax e) >> 30 = umul_hi(4 dmax, e)
+            uint32_t e = div_by_recip(static_cast<uint32_t>(rmax - rmin), 30, static_cast<uint32_t>(rs), rd);
+            for (e = umul_hi(e << 1, e << 1); n < 30 && umul_hi(static_cast<uint32_t>(dmax) << 2, e) > (1u << 12); ++n)
+                e = umul_hi(e << 1, e << 1);
+        } else {
+            uint64_t e = static_cast<uint64_t>(((static_cast<int64_t>(rmax) - rmin) << 30) / rs);
+            for (e = (e * e) >> 30; n < 30 && (static_cast<uint64_t>(dmax) * e) >> 30 > (1u << 12); ++n) e = (e * e) >> 30;
+        }
         perspective.steps = n;
         // 1/D <= (1 + e) / (1 - e) = rmax / rmin: keep it below 2^30.
         const int64_t ratio = rmax / (rmin > 0 ? rmin : 1) + 1;

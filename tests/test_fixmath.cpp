@@ -56,6 +56,45 @@ TEST(MulHi, PartialProductsAreExact) {
     for (int i = 0; i < 1000000; ++i) check(rng(), rng());
 }
 
+// The ARMv6-M count of leading zeros (no CLZ instruction there) against the
+// builtin: every power of two, each with every lower bit pattern of its top
+// 12 bits, and at random; 0 gives 32.
+TEST(Clz, SoftFormMatchesTheBuiltin) {
+    ASSERT_EQ(qr::clz32_soft(0u), 32);
+    for (int b = 0; b < 32; ++b)
+        for (uint32_t low = 0; low < 4096; ++low) {
+            const uint32_t v = (1u << b) | (b >= 12 ? low << (b - 12) : low & ((1u << b) - 1));
+            ASSERT_EQ(qr::clz32_soft(v), __builtin_clz(v)) << v;
+        }
+    std::mt19937 rng(5);
+    for (int i = 0; i < 1000000; ++i) {
+        const uint32_t v = rng() >> (rng() & 31);
+        if (v) ASSERT_EQ(qr::clz32_soft(v), __builtin_clz(v)) << v;
+    }
+}
+
+// The exact quotient from a reciprocal, against 64-bit division: every
+// divisor magnitude with quotients up to the 2^30 bound, at random, and at
+// the edges (d = 1, a = d, a quotient of exactly 2^30).
+TEST(DivByRecip, ExactQuotients) {
+    std::mt19937 rng(9);
+    auto check = [](uint32_t a, int sh, uint32_t d) {
+        const uint64_t want = (uint64_t(a) << sh) / d;
+        if (a >= (1u << 31) || want > (1u << 30)) return;
+        ASSERT_EQ(qr::div_by_recip(a, sh, d, qr::recip(d)), uint32_t(want)) << a << " << " << sh << " / " << d;
+    };
+    check(1, 30, 1);
+    check(1u << 29, 1, 1);
+    for (uint32_t d : {1u, 2u, 3u, 16384u, 32767u, (1u << 29) - 1})
+        for (int sh : {0, 1, 29, 30, 31}) check(d, sh, d), check(d / 2 + 1, sh, d), check((d << 1) - 1, sh > 0 ? sh - 1 : 0, d);
+    for (int i = 0; i < 2000000; ++i) {
+        const uint32_t d = 1 + (rng() >> (3 + rng() % 29));
+        const int sh = rng() % 32;
+        const uint32_t a = rng() >> (1 + rng() % 31);
+        check(a, sh, d);
+    }
+}
+
 // 1/d: the seed is within 2^-9 of 1/x over its interval and each Newton
 // step squares the relative error (2^-18, then below the 2^-31 of the
 // truncating products): below 2^-29.9 for every d. Exhaustive to 2^20, then

@@ -71,7 +71,8 @@ struct FrameJob {
     void light(uint16_t i, S& s) {
         if (s.r.rw_shift_state & vertex::kLit) return;
         QR_PROFILE(kStageVertex);
-        Shader::vertex(u, VertexIn{mesh.positions[i], mesh.normals[i]}, s.data());
+        const Vec3s& n = mesh.normals[i];  // by component: a 6-byte copy is a memcpy call on ARMv6-M
+        Shader::vertex(u, VertexIn{mesh.positions[i], Vec3s{n.x, n.y, n.z}}, s.data());
         s.r.rw_shift_state = static_cast<uint8_t>(s.r.rw_shift_state | vertex::kLit);
     }
 

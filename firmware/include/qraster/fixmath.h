@@ -21,9 +21,25 @@ struct Vec3s {  // int16 components (mesh normals in Q1.14, scaled vectors)
 
 constexpr Vec3i sub(Vec3i a, Vec3i b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 
-// Leading zeros of a non-zero value. ARMv6-M has no CLZ instruction; the
-// builtin then calls libgcc's __clzsi2, which is integer-only.
-inline int clz32(uint32_t v) { return __builtin_clz(v); }
+// Leading zeros of a value (32 for 0) without a CLZ instruction: three
+// halvings and a 16-entry table, inline.
+inline int clz32_soft(uint32_t v) {
+    static constexpr uint8_t kNibble[16] = {4, 3, 2, 2, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0};
+    int n = 0;
+    if (v < (1u << 16)) n = 16, v <<= 16;
+    if (v < (1u << 24)) n += 8, v <<= 8;
+    if (v < (1u << 28)) n += 4, v <<= 4;
+    return n + kNibble[v >> 28];
+}
+// Leading zeros of a non-zero value. ARMv6-M has no CLZ instruction, where
+// the builtin is a call of libgcc's __clzsi2: clz32_soft there.
+inline int clz32(uint32_t v) {
+#if defined(__ARM_ARCH_6M__)
+    return clz32_soft(v);
+#else
+    return __builtin_clz(v);
+#endif
+}
 inline int clz64(uint64_t v) {
     const uint32_t hi = static_cast<uint32_t>(v >> 32);
     return hi ? clz32(hi) : 32 + clz32(static_cast<uint32_t>(v));
@@ -77,6 +93,25 @@ inline int64_t mul_recip(int64_t v, Recip r, int extra = 0) {
     const int s = r.shift - 32 + extra;
     if (s > 62) return 0;  // |v / d| < 1/2
     return s == 0 ? t : (t + (int64_t{1} << (s - 1))) >> s;
+}
+
+// floor(a 2^sh / d), exact, in 32x32 products: for 0 < d < 2^29, a < 2^31,
+// sh <= 31 and a quotient of at most 2^30, with rd = recip(d). The
+// reciprocal's estimate is within 3 of the quotient (rd within 2^-30), and
+// the remainder a 2^sh - q d, below 4 d < 2^31 in magnitude, is exact
+// modulo 2^32: a few corrections make it exact. For the per-triangle
+// divisions of rare paths, which would otherwise call a 64-bit division.
+inline uint32_t div_by_recip(uint32_t a, int sh, uint32_t d, Recip rd) {
+    if (a == 0) return 0;
+    const int u = clz32(a);
+    const uint32_t t = umul_hi(a << u, rd.m);  // q 2^e, t in [2^30, 2^32)
+    int e = rd.shift + u - 32 - sh;
+    e = e < 0 ? 0 : e;
+    uint32_t q = e >= 32 ? 0 : t >> e;
+    int32_t rem = static_cast<int32_t>((a << sh) - q * d);
+    while (rem < 0) --q, rem += static_cast<int32_t>(d);
+    while (static_cast<uint32_t>(rem) >= d) ++q, rem -= static_cast<int32_t>(d);
+    return q;
 }
 
 // 2^30 / a for a in [1, 2^15), relative error below 2^-14.9: a 256-entry seed
