@@ -42,7 +42,14 @@ constexpr Rgb565Store make_rgb565_store() {
 inline constexpr Rgb565Store kRgb565Store = make_rgb565_store();
 #endif
 
-inline uint32_t clamp_level(int32_t v) { return static_cast<uint32_t>(v < 0 ? 0 : (v > 255 ? 255 : v)); }
+inline uint32_t clamp_level(int32_t v) {
+#if defined(__ARM_ARCH_6M__)
+    // No USAT on ARMv6-M: one unsigned test for the common in-range level.
+    return static_cast<uint32_t>(v) <= 255u ? static_cast<uint32_t>(v) : (v < 0 ? 0u : 255u);
+#else
+    return static_cast<uint32_t>(v < 0 ? 0 : (v > 255 ? 255 : v));
+#endif
+}
 
 inline pixel_t store(const int32_t rgb[3], int x, int y) {
 #if QR_PIXEL_FORMAT == QR_FMT_RGB565

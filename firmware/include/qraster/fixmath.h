@@ -21,15 +21,26 @@ struct Vec3s {  // int16 components (mesh normals in Q1.14, scaled vectors)
 
 constexpr Vec3i sub(Vec3i a, Vec3i b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 
-// Leading zeros of a value (32 for 0) without a CLZ instruction: three
-// halvings and a 16-entry table, inline.
+// Leading zeros of a value (32 for 0) without a CLZ instruction: two
+// halvings and a 256-entry table, inline.
+struct Clz8Table {
+    uint8_t n[256];  // 8 - bit length
+};
+constexpr Clz8Table make_clz8_table() {
+    Clz8Table t{};
+    for (int v = 0; v < 256; ++v) {
+        int len = 0;
+        while ((v >> len) != 0) ++len;
+        t.n[v] = static_cast<uint8_t>(8 - len);
+    }
+    return t;
+}
+inline constexpr Clz8Table kClz8 = make_clz8_table();
 inline int clz32_soft(uint32_t v) {
-    static constexpr uint8_t kNibble[16] = {4, 3, 2, 2, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0};
-    int n = 0;
-    if (v < (1u << 16)) n = 16, v <<= 16;
-    if (v < (1u << 24)) n += 8, v <<= 8;
-    if (v < (1u << 28)) n += 4, v <<= 4;
-    return n + kNibble[v >> 28];
+    int n = 24;
+    if (v >= (1u << 16)) v >>= 16, n -= 16;
+    if (v >= (1u << 8)) v >>= 8, n -= 8;
+    return n + kClz8.n[v];
 }
 // Leading zeros of a non-zero value. ARMv6-M has no CLZ instruction, where
 // the builtin is a call of libgcc's __clzsi2: clz32_soft there.
