@@ -224,6 +224,54 @@ struct Walker {
         }
         n = static_cast<int>(o - out);
     }
+
+    // half<false> for a box that holds the triangle, where each boundary
+    // moves one way only (an edge is straight): the left one leftwards when
+    // E_l grows down the rows (eyl > 0), the right one rightwards when E_r
+    // does (eyr > 0). The first row walks both in from the box's ends, every
+    // later row steps each boundary in its one direction: the same spans as
+    // half<false>, two loop tests a row instead of four.
+    template <bool kLeftOut, bool kRightOut>
+    void half_monotone(int y0, int y1, int el, int er) {
+        if (y0 > y1) return;
+        const int px0 = s.px0, px1 = s.px1;
+        const int32_t exl = s.ex[el], exr = s.ex[er], eyl = s.ey[el], eyr = s.ey[er];
+        const int32_t dy = y0 - s.py0;
+        int32_t cl = s.e[el] + dy * eyl, cr = s.e[er] + dy * eyr + exr * (px1 - px0);
+        int xl = px0, xr = px1;
+        while (cl < 0) ++xl, cl += exl;
+        while (cr < 0) --xr, cr -= exr;
+        SpanStart* o = out + n;
+        for (int y = y0, rows = y1 - y0 + 1;; ++y) {
+            if (xl <= xr) {
+                o->y = y, o->x0 = xl, o->x1 = xr;
+                ++o;
+            }
+            if (--rows == 0) break;
+            cl += eyl, cr += eyr;
+            if (kLeftOut) {
+                while (cl - exl >= 0) --xl, cl -= exl;
+            } else {
+                while (cl < 0) ++xl, cl += exl;
+            }
+            if (kRightOut) {
+                while (cr + exr >= 0) ++xr, cr += exr;
+            } else {
+                while (cr < 0) --xr, cr -= exr;
+            }
+        }
+        n = static_cast<int>(o - out);
+    }
+    void half_free(int y0, int y1, int el, int er) {
+        const bool lo = s.ey[el] > 0, ro = s.ey[er] > 0;
+        if (lo) {
+            if (ro) half_monotone<true, true>(y0, y1, el, er);
+            else half_monotone<true, false>(y0, y1, el, er);
+        } else {
+            if (ro) half_monotone<false, true>(y0, y1, el, er);
+            else half_monotone<false, false>(y0, y1, el, er);
+        }
+    }
 };
 
 // Rows of pixel centres strictly between sub-pixel heights a < b, clipped to [lo, hi].
@@ -255,11 +303,11 @@ inline void walk(Walker& w, const Corner c[3], bool bounded) {
     if (on(vrow[t])) w.vertex_row(vrow[t]);
     rows_between(c[t].y, c[m].y, s.py0, s.py1, y0, y1);
     if (bounded) w.template half<true>(y0, y1, tp, t);  // above the middle vertex: the edges at the top vertex
-    else w.template half<false>(y0, y1, tp, t);
+    else w.half_free(y0, y1, tp, t);
     if (on(vrow[m]) && vrow[m] != vrow[t]) w.vertex_row(vrow[m]);
     rows_between(c[m].y, c[b].y, s.py0, s.py1, y0, y1);
     if (bounded) w.template half<true>(y0, y1, b, bp);  // below: the edges at the bottom vertex
-    else w.template half<false>(y0, y1, b, bp);
+    else w.half_free(y0, y1, b, bp);
     if (on(vrow[b]) && vrow[b] != vrow[m] && vrow[b] != vrow[t]) w.vertex_row(vrow[b]);
 }
 
