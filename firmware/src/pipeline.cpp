@@ -43,6 +43,7 @@ struct FrameJob {
     bool y_bounds = true, track_rows = false;
 
     S& slot(uint32_t k) { return *reinterpret_cast<S*>(mem + k * slot_bytes<Shader>(cache)); }
+    S& full_slot(uint32_t k) { return reinterpret_cast<S*>(mem)[k]; }  // no cache: the stride is sizeof(S)
     uint32_t& tag(uint32_t k) { return *reinterpret_cast<uint32_t*>(mem + k * slot_bytes<Shader>(true) + sizeof(S)); }
 
     void project(uint16_t i, Record& r) {
@@ -52,7 +53,7 @@ struct FrameJob {
 
     // With a slot per vertex: projected when a triangle first needs it.
     S& fetch_full(uint16_t i) {
-        S& s = slot(mesh.first_record + i);
+        S& s = full_slot(mesh.first_record + i);
         if (!(s.r.rw_shift_state & vertex::kProjected)) project(i, s.r);
         return s;
     }
@@ -95,11 +96,20 @@ struct FrameJob {
             clip(idx, v);
             return;
         }
-        if (track_rows)
-            for (int k = 0; k < 3; ++k) {
-                y_lo = v[k]->r.y < y_lo ? v[k]->r.y : y_lo;
-                y_hi = v[k]->r.y > y_hi ? v[k]->r.y : y_hi;
+        if (track_rows) {
+            const int32_t y0 = v[0]->r.y, y1 = v[1]->r.y, y2 = v[2]->r.y;
+            const int32_t lo = y0 < y1 ? (y0 < y2 ? y0 : y2) : (y1 < y2 ? y1 : y2);
+            const int32_t hi = y0 > y1 ? (y0 > y2 ? y0 : y2) : (y1 > y2 ? y1 : y2);
+            y_lo = lo < y_lo ? lo : y_lo;
+            y_hi = hi > y_hi ? hi : y_hi;
+            // A strip the triangle's rows of pixel centres miss: what setup
+            // would find (an empty box), before any of its work.
+            if (((hi - vertex::kHalf) >> kSubpixelBits) < rows_lo ||
+                ((lo - vertex::kHalf + vertex::kOne - 1) >> kSubpixelBits) >= rows_hi) {
+                ++st.culled;
+                return;
             }
+        }
         raster::Corner c[3];
         for (int k = 0; k < 3; ++k) c[k] = {v[k]->r.x, v[k]->r.y, v[k]->r.depth};
         raster::Setup s;
@@ -331,6 +341,20 @@ void render_with(const FixedScene& scene, FrameState& fs, Target& t, Workspace& 
 inline namespace QR_FORMAT_NAMESPACE {
 void clear_target(Target& t, pixel_t background) {
     const int n = t.width * target_rows(t);
+    if constexpr (sizeof(pixel_t) == 2 && sizeof(depth_t) == 2) {
+        // Two pixels a word where both buffers are word-aligned (the static ones are).
+        if (((reinterpret_cast<uintptr_t>(t.color) | reinterpret_cast<uintptr_t>(t.depth)) & 3) == 0) {
+            uint16_t bg;
+            __builtin_memcpy(&bg, &background, 2);
+            const uint32_t c2 = bg * 0x10001u, d2 = static_cast<uint32_t>(kDepthMax) * 0x10001u;
+            typedef uint32_t __attribute__((may_alias)) word;  // stores of words into half-word buffers
+            word* const c = reinterpret_cast<word*>(t.color);
+            word* const d = reinterpret_cast<word*>(t.depth);
+            for (int i = 0; i < n / 2; ++i) c[i] = c2, d[i] = d2;
+            if (n & 1) t.color[n - 1] = background, t.depth[n - 1] = static_cast<depth_t>(kDepthMax);
+            return;
+        }
+    }
     for (int i = 0; i < n; ++i) t.color[i] = background;
     for (int i = 0; i < n; ++i) t.depth[i] = static_cast<depth_t>(kDepthMax);
 }

@@ -47,7 +47,8 @@ constexpr const char* kProfile = "on";
 
 #ifdef QR_STRIP_ROWS
 // The frame as strips; returns the ticks the core spent (copies excluded).
-uint32_t render_strips(const qr::SceneGraph& graph, qr::Shading mode, qr::RenderStats& total, bool& drawn) {
+// noinline: one call per frame, for mcu-profile --frame render_strips.
+__attribute__((noinline)) uint32_t render_strips(const qr::SceneGraph& graph, qr::Shading mode, qr::RenderStats& total, bool& drawn) {
     const uint32_t bytes =
         QR_STRIP_CACHE_SLOTS ? qr::workspace_cache_bytes(qr_scene::kScene, QR_STRIP_CACHE_SLOTS, mode) : kWorkBytes;
     qr::Workspace work{g_work, bytes};
