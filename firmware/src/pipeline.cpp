@@ -41,6 +41,10 @@ struct FrameJob {
     // Kept only for a strip (a whole frame has no later strips to tell).
     int32_t y_lo = INT32_MAX, y_hi = INT32_MIN;
     bool y_bounds = true, track_rows = false;
+    // The cache slot of record id: id mod capacity, a mask for a power of two
+    // (ARMv6-M has no divider: a modulo is a call of ~70 instructions).
+    uint32_t mask = (capacity & (capacity - 1)) == 0 ? capacity - 1 : 0;
+    uint32_t slot_of(uint32_t id) const { return mask || capacity == 1 ? id & mask : id % capacity; }
 
     S& slot(uint32_t k) { return *reinterpret_cast<S*>(mem + k * slot_bytes<Shader>(cache)); }
     S& full_slot(uint32_t k) { return reinterpret_cast<S*>(mem)[k]; }  // no cache: the stride is sizeof(S)
@@ -60,7 +64,7 @@ struct FrameJob {
 
     S& fetch(uint16_t i) {
         const uint32_t id = mesh.first_record + i;  // tags: records are numbered over all objects
-        const uint32_t k = id % capacity;
+        const uint32_t k = slot_of(id);
         S& s = slot(k);
         if (tag(k) != id || !(s.r.rw_shift_state & vertex::kProjected)) {
             tag(k) = id;
@@ -148,7 +152,7 @@ struct FrameJob {
         if (s.r.rw_shift_state & vertex::kLit) return;
         light(i, s);
         const uint32_t id = mesh.first_record + i;
-        const uint32_t k = id % capacity;
+        const uint32_t k = slot_of(id);
         if (tag(k) == id) slot(k) = s;
     }
 
