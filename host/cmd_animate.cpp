@@ -32,6 +32,8 @@ int animate(const CLI::App* cmd, const AnimateArgs& a) {
     const Scene loaded = load_unposed(a.scene);  // unposed: each frame's pose includes a.scene.pose
     const int w = a.scene.width, h = a.scene.height;
     ApngWriter apng(a.out, w, h, a.frames, 1, static_cast<uint16_t>(a.fps));
+    // What it prints goes to stderr when the animation goes to standard output.
+    std::FILE* say = is_stdout(a.out) ? stderr : stdout;
     unsigned shaded_max = 0;
     bool empty_warned = false;
     for (int k = 0; k < a.frames; ++k) {
@@ -48,10 +50,10 @@ int animate(const CLI::App* cmd, const AnimateArgs& a) {
         }
         apng.add_frame(f.rgb888.data());
         shaded_max = std::max(shaded_max, f.stats.shaded);
-        if (a.list_poses) std::printf("frame %d: %s\n", k, pose_options(pose).c_str());
+        if (a.list_poses) std::fprintf(say, "frame %d: %s\n", k, pose_options(pose).c_str());
     }
     apng.finish();
-    std::printf("%s: %d frames %dx%d at %d fps, %s %s, up to %u px shaded per frame, %ld bytes\n", a.out.c_str(), a.frames, w,
+    std::fprintf(say, "%s: %d frames %dx%d at %d fps, %s %s, up to %u px shaded per frame, %ld bytes\n", a.out.c_str(), a.frames, w,
                 h, a.fps, a.orbit == Orbit::object ? "turntable" : "light orbit", mode_name(a.scene.mode), shaded_max,
                 apng.bytes());
     return 0;

@@ -44,7 +44,9 @@ int render(const CLI::App* cmd, const RenderArgs& a) {
         write_raw_gray4(outputs.stage(a.gray_raw), w, h, g.gray4.data());
     }
     outputs.commit();
-    std::printf("%s: %s %dx%d, %u triangles drawn, %u px shaded\n", a.out.c_str(), mode_name(a.scene.mode), w, h,
+    // Not after the PNG's bytes when an output is standard output (--out /dev/stdout).
+    std::FILE* summary = is_stdout(a.out) || is_stdout(a.raw) || is_stdout(a.gray_raw) ? stderr : stdout;
+    std::fprintf(summary, "%s: %s %dx%d, %u triangles drawn, %u px shaded\n", a.out.c_str(), mode_name(a.scene.mode), w, h,
                 f.stats.rasterized, f.stats.shaded);
     return 0;
 }
@@ -69,7 +71,7 @@ int compare(const CLI::App* cmd, const CompareArgs& a) {
     const ErrorStats e = compare_images(w, h, f.rgb888, f.covered, ref_rgb, ref.covered);
     error_heatmap(w, h, f.rgb888, f.covered, ref_rgb, ref.covered, heat);
     write_png(a.heatmap, w, h, heat.data());
-    std::printf("%s %s\n", mode_name(a.scene.mode), format_stats(e).c_str());
+    std::fprintf(is_stdout(a.heatmap) ? stderr : stdout, "%s %s\n", mode_name(a.scene.mode), format_stats(e).c_str());
     return 0;
 }
 

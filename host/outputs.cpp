@@ -18,7 +18,14 @@ namespace {
 
 }  // namespace
 
+bool is_stdout(const std::string& path) {
+    struct stat out, st;
+    return !path.empty() && fstat(STDOUT_FILENO, &out) == 0 && stat(path.c_str(), &st) == 0 && st.st_dev == out.st_dev &&
+           st.st_ino == out.st_ino;
+}
+
 OutputTarget output_target(const std::string& path) {
+    if (is_stdout(path)) return {path, true};
     struct stat st;
     // What path leads to, through any symlinks (the kernel's, so that a
     // /proc/self/fd link to a pipe counts as the pipe).

@@ -20,8 +20,17 @@ struct OutputTarget {
 };
 
 // Throws std::runtime_error "<path>: cannot write there (<why>)" for a folder,
-// a socket or a loop of symlinks.
+// a socket or a loop of symlinks. The file standard output writes to
+// (is_stdout) is written into too, whatever it is: a regular file there was
+// opened (and truncated) by the shell, and renaming over it would leave
+// standard output on the replaced file.
 OutputTarget output_target(const std::string& path);
+
+// Whether path leads to the file standard output writes to (/dev/stdout,
+// /proc/self/fd/1, or the pipe, device or file that stdout is): the
+// commands then print their summary line on stderr, so that stdout carries
+// the output's bytes alone. An empty path is no output (false).
+bool is_stdout(const std::string& path);
 
 // Throws std::runtime_error "<path>: cannot write there (<why>)" if no file
 // can be created at path (it is a folder, its folder is missing, the file

@@ -386,6 +386,71 @@ TEST_F(Cli, AFifoReceivesTheBytes) {
     expect_no_outputs({"tri.gltf", "direct.png", "direct-anim.png", "pipe.png", "pipe-link.png"});
 }
 
+// Runs qraster through /bin/sh with stdout going where tail says (e.g.
+// "| cat > FILE" or "> FILE"); stderr to a file. Returns the exit status.
+int run_to(const fs::path& dir, const std::vector<std::string>& args, const std::string& tail, std::string* err) {
+    std::string cmd = "set -o pipefail 2>/dev/null; " + qr::test::shell_quote(QR_CLI_PATH);
+    for (const auto& a : args) cmd += " " + qr::test::shell_quote(a);
+    const fs::path e = dir / "stderr.txt";
+    cmd += " 2>" + qr::test::shell_quote(e.string()) + " </dev/null " + tail;
+    const int status = std::system(("bash -c " + qr::test::shell_quote(cmd)).c_str());
+    *err = read_all(e);
+    fs::remove(e);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// --out /dev/stdout (issue 12): stdout carries the PNG alone, whether it is a
+// pipe or a file, and the summary line goes to stderr; the same for compare's
+// heat map and animate's APNG (with its --list-poses lines).
+TEST_F(Cli, OutputToStdoutCarriesTheFileAloneAndTheSummaryGoesToStderr) {
+    const CliRun direct = run({"render", scene, "--out", path("direct.png"), "--size", "20x20"});
+    ASSERT_EQ(direct.exit_code, 0) << direct.err;
+    const std::string summary = "/dev/stdout: phong 20x20, 1 triangles drawn, 128 px shaded\n";
+    ASSERT_EQ(direct.out, path("direct.png") + summary.substr(std::string("/dev/stdout").size()));
+    const std::string png = read_all(path("direct.png"));
+    for (const std::string& how : {"| cat > ", "> "}) {
+        SCOPED_TRACE(how);
+        fs::remove(path("piped.png"));
+        std::string err;
+        EXPECT_EQ(run_to(dir, {"render", scene, "--out", "/dev/stdout", "--size", "20x20"}, how + path("piped.png"), &err), 0)
+            << err;
+        EXPECT_EQ(read_all(path("piped.png")), png);
+        EXPECT_NE(err.find(summary), std::string::npos) << err;
+        int w = 0, h = 0;
+        std::vector<uint8_t> rgb;
+        EXPECT_TRUE(qr::host::read_png(path("piped.png"), &w, &h, rgb));
+        EXPECT_EQ(w, 20);
+        // The raw dump to stdout: the summary leaves it alone too.
+        ASSERT_EQ(run({"render", scene, "--out", path("r.png"), "--raw", path("direct.raw"), "--size", "20x20"}).exit_code, 0);
+        EXPECT_EQ(run_to(dir, {"render", scene, "--out", path("r.png"), "--raw", "/dev/stdout", "--size", "20x20"},
+                         how + path("piped.raw"), &err),
+                  0)
+            << err;
+        EXPECT_EQ(read_all(path("piped.raw")), read_all(path("direct.raw")));
+        // compare's heat map, animate's APNG and its pose lines.
+        ASSERT_EQ(run({"compare", scene, "--heatmap", path("heat.png"), "--size", "20x20"}).exit_code, 0);
+        EXPECT_EQ(run_to(dir, {"compare", scene, "--heatmap", "/dev/stdout", "--size", "20x20"}, how + path("piped-heat.png"),
+                         &err),
+                  0)
+            << err;
+        EXPECT_EQ(read_all(path("piped-heat.png")), read_all(path("heat.png")));
+        EXPECT_NE(err.find("phong 20x20 both "), std::string::npos) << err;
+        ASSERT_EQ(run({"animate", scene, "--out", path("anim.png"), "--frames", "2", "--size", "20x20"}).exit_code, 0);
+        EXPECT_EQ(run_to(dir, {"animate", scene, "--out", "/dev/stdout", "--frames", "2", "--size", "20x20", "--list-poses"},
+                         how + path("piped-anim.png"), &err),
+                  0)
+            << err;
+        EXPECT_EQ(read_all(path("piped-anim.png")), read_all(path("anim.png")));
+        EXPECT_NE(err.find("frame 1: --rotate 0,180,0"), std::string::npos) << err;
+    }
+    // The same file as stdout is written into, not renamed over: the shell's
+    // descriptor still leads to the file that holds the PNG.
+    std::string err;
+    EXPECT_EQ(run_to(dir, {"render", scene, "--out", path("same.png"), "--size", "20x20"}, "> " + path("same.png"), &err), 0)
+        << err;
+    EXPECT_EQ(read_all(path("same.png")), png);
+}
+
 TEST_F(Cli, AFullDeviceFailsInOneLineAndStaysADevice) {
     if (!fs::is_character_file("/dev/full")) GTEST_SKIP() << "no /dev/full";
     const std::vector<std::vector<std::string>> runs = {
