@@ -24,6 +24,7 @@
 #include "gltf_scene.h"
 #include "image.h"
 #include "metrics.h"
+#include "nothing_drawn.h"
 #include "outputs.h"
 
 #if defined(__SANITIZE_ADDRESS__)  // GCC; clang:
@@ -116,6 +117,8 @@ private:
     bool have_errors_ = false;
     ErrorStats errors_{};
     std::string problem_, saved_;
+    std::string empty_;          // why the frame shown draws nothing ("" when it draws)
+    bool empty_warned_ = false;  // the first frame that draws nothing is said on stderr, once a run
     std::vector<double> render_ms_, interval_ms_;
     long frames_ = 0;
 };
@@ -172,6 +175,13 @@ void Viewer::draw() {
     render_ms_.push_back(ms_between(t0, Clock::now()));
     stats_ = f.stats;
     shown_ = f.rgb888;
+    // A frame that draws nothing: why, in the title while it is shown, and
+    // on stderr for the first such frame (as animate says it).
+    empty_ = f.stats.shaded == 0 ? why_nothing_drawn(s, w_, h_) : std::string();
+    if (!empty_.empty() && !empty_warned_) {
+        warn_if_nothing_drawn(a_.scene.scene, s, w_, h_, 0, "frame " + std::to_string(frames_) + " (" + pose_options(pose) + ")");
+        empty_warned_ = true;
+    }
     have_errors_ = paused_ || heat_;
     if (have_errors_) {
         // As `qraster compare`: the RGB888 framebuffer against the double reference.
@@ -228,6 +238,7 @@ void Viewer::set_title() {
             t += b;
         }
     }
+    if (!empty_.empty()) t += " | nothing drawn: " + empty_;
     if (!problem_.empty()) t += " | " + problem_;
     if (!saved_.empty()) t += " | saved " + saved_;
     SDL_SetWindowTitle(window_, t.c_str());

@@ -194,6 +194,39 @@ std::vector<Mesh> split_batches(const Mesh& m) {
     return out;
 }
 
+// The mesh's bounding sphere in its frame: box centre, farthest vertex.
+void bounds(const Mesh& mesh, glm::dvec3* centre, double* radius) {
+    glm::dvec3 lo(1e300), hi(-1e300);
+    for (const auto& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    *centre = (lo + hi) * 0.5;
+    *radius = 0;
+    for (const auto& p : mesh.positions) *radius = std::max(*radius, glm::length(p - *centre));
+}
+
+// The light and the eye in the object's frame must fit too (they are
+// computed by the core every frame): checked for every object, also for
+// one that shares another's arrays.
+void check_frame(const Scene& s, const ObjectRef& o, const std::string& el, int frac, glm::dvec3 light_world) {
+    glm::dvec3 centre;
+    double radius;
+    bounds(o.mesh, &centre, &radius);
+    const glm::dmat4 to_obj = glm::inverse(node_to_scene(s, o.node));
+    const glm::dvec3 light = glm::dvec3(to_obj * glm::dvec4(light_world, 1));
+    const glm::dvec3 eye = glm::dvec3(to_obj * node_to_scene(s, s.camera.node) * glm::dvec4(0, 0, 0, 1));
+    // The shaders form L = light - P in LU: |light| < 2^29 LU leaves room for P.
+    const double light_limit = std::ldexp(1.0, 29 - frac);
+    const std::string frame = el == "mesh" ? std::string("the object frame") : "the frame of " + el;
+    for (int c = 0; c < 3; ++c)
+        if (!(std::fabs(light[c]) < light_limit))
+            fail("light (" + node_name(s, s.light.node) + ")", "position " + num(light[c]) + " in " + frame +
+                     " exceeds the shaders' range (|x| < " + num(light_limit) + " at this scale)");
+    // Camera space is in MU: the camera must stay within 2^22 LU of the mesh.
+    if (std::ldexp(glm::length(eye - centre) + radius, frac) >= std::ldexp(1.0, 22))
+        fail("camera (" + node_name(s, s.camera.node) + ")", "distance " + num(glm::length(eye - centre)) + " from the " +
+                 (el == "mesh" ? std::string("mesh") : el) + " exceeds the camera-space range (" +
+                 num(std::ldexp(1.0, 22 - frac) - radius) + " at this scale)");
+}
+
 // One object's arrays and FixedMesh (all but its frame and first record).
 void convert_mesh(const Scene& s, const ObjectRef& o, const std::string& el, int frac, glm::dvec3 light_world,
                   ConvertedMesh& out, FixedMesh& f) {
@@ -216,12 +249,10 @@ void convert_mesh(const Scene& s, const ObjectRef& o, const std::string& el, int
     }
     for (uint32_t i : mesh.indices) out.indices.push_back(static_cast<uint16_t>(i));  // < 65536: checked, split
 
-    // Bounding sphere (box centre, farthest vertex), for the depth range.
-    glm::dvec3 lo(1e300), hi(-1e300);
-    for (const auto& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-    const glm::dvec3 centre = (lo + hi) * 0.5;
-    double radius = 0;
-    for (const auto& p : mesh.positions) radius = std::max(radius, glm::length(p - centre));
+    // Bounding sphere, for the depth range.
+    glm::dvec3 centre;
+    double radius;
+    bounds(mesh, &centre, &radius);
     f.bound_centre = {to_lu(centre.x, mfrac, el + " bounds"), to_lu(centre.y, mfrac, el + " bounds"),
                       to_lu(centre.z, mfrac, el + " bounds")};
     f.bound_radius = to_lu(radius, mfrac, el + " bounds") + 2;
@@ -247,29 +278,22 @@ void convert_mesh(const Scene& s, const ObjectRef& o, const std::string& el, int
     f.material.pow = out.pow.view();
     f.material.specular_behind = m.specular_behind ? 1 : 0;
 
-    // The light and the eye in the object frame must fit too (they are
-    // computed by the core every frame).
-    const glm::dmat4 to_obj = glm::inverse(node_to_scene(s, o.node));
-    const glm::dvec3 light = glm::dvec3(to_obj * glm::dvec4(light_world, 1));
-    const glm::dvec3 eye = glm::dvec3(to_obj * node_to_scene(s, s.camera.node) * glm::dvec4(0, 0, 0, 1));
-    // The shaders form L = light - P in LU: |light| < 2^29 LU leaves room for P.
-    const double light_limit = std::ldexp(1.0, 29 - frac);
-    const std::string frame = el == "mesh" ? std::string("the object frame") : "the frame of " + el;
-    for (int c = 0; c < 3; ++c)
-        if (!(std::fabs(light[c]) < light_limit))
-            fail("light (" + node_name(s, s.light.node) + ")", "position " + num(light[c]) + " in " + frame +
-                     " exceeds the shaders' range (|x| < " + num(light_limit) + " at this scale)");
-    // Camera space is in MU: the camera must stay within 2^22 LU of the mesh.
-    if (std::ldexp(glm::length(eye - centre) + radius, frac) >= std::ldexp(1.0, 22))
-        fail("camera (" + node_name(s, s.camera.node) + ")", "distance " + num(glm::length(eye - centre)) + " from the " +
-                 (el == "mesh" ? std::string("mesh") : el) + " exceeds the camera-space range (" +
-                 num(std::ldexp(1.0, 22 - frac) - radius) + " at this scale)");
+    check_frame(s, o, el, frac, light_world);
 
     out.clusters = make_clusters(out.positions, out.normals, out.indices, QR_CLUSTER_TRIANGLES);
     if (out.clusters.size() > 65535) fail(el, std::to_string(out.clusters.size()) + " clusters: the core holds 65535");
     out.faces = face_planes(out.positions, out.normals, out.indices, &f.max_edge);
     f.vertex_count = static_cast<uint16_t>(out.positions.size());
     f.triangle_count = static_cast<uint32_t>(out.indices.size() / 3);
+}
+
+// Two objects of one mesh and material (a mesh instanced by several nodes):
+// the same arrays serve both.
+bool same_arrays(const ObjectRef& a, const ObjectRef& b) {
+    const Material &x = a.material, &y = b.material;
+    return a.mesh.positions == b.mesh.positions && a.mesh.normals == b.mesh.normals && a.mesh.indices == b.mesh.indices &&
+           x.Ca == y.Ca && x.Cd == y.Cd && x.Cs == y.Cs && x.ka == y.ka && x.kd == y.kd && x.ks == y.ks &&
+           x.shininess == y.shininess && x.specular_behind == y.specular_behind;
 }
 
 }  // namespace
@@ -371,19 +395,30 @@ std::unique_ptr<ConvertedScene> convert_scene(const Scene& s) {
     }
     out->posed_frame = out->frame_of_node[posed_node(s)];
 
-    out->meshes.resize(count);
+    out->meshes.reserve(count);  // never reallocated: the FixedMeshes point into them
     out->fixed_meshes.assign(count, FixedMesh{});
+    out->arrays_of.assign(count, -1);
     uint32_t first_record = 0, triangles = 0;
     for (size_t k = 0; k < count; ++k) {
-        ConvertedMesh& cm = out->meshes[k];
         FixedMesh& fm = out->fixed_meshes[k];
-        convert_mesh(s, objs[k], object_name(s, objs[k], k, count), frac, light_world, cm, fm);
-        fm.positions = cm.positions.data();
-        fm.normals = cm.normals.data();
-        fm.indices = cm.indices.data();
-        fm.faces = cm.faces.data();
-        fm.clusters = cm.clusters.data();
-        fm.cluster_count = static_cast<uint16_t>(cm.clusters.size());
+        const std::string el = object_name(s, objs[k], k, count);
+        size_t j = 0;
+        while (j < k && !same_arrays(objs[j], objs[k])) ++j;
+        if (j < k) {  // the same mesh and material as object j: its arrays, its FixedMesh but for the frame
+            check_frame(s, objs[k], el, frac, light_world);
+            fm = out->fixed_meshes[j];
+            out->arrays_of[k] = out->arrays_of[j];
+        } else {
+            out->arrays_of[k] = static_cast<int>(out->meshes.size());
+            ConvertedMesh& cm = out->meshes.emplace_back();
+            convert_mesh(s, objs[k], el, frac, light_world, cm, fm);
+            fm.positions = cm.positions.data();
+            fm.normals = cm.normals.data();
+            fm.indices = cm.indices.data();
+            fm.faces = cm.faces.data();
+            fm.clusters = cm.clusters.data();
+            fm.cluster_count = static_cast<uint16_t>(cm.clusters.size());
+        }
         fm.frame = static_cast<int8_t>(out->frame_of_node[objs[k].node]);
         fm.first_record = first_record;
         first_record += fm.vertex_count;

@@ -29,8 +29,11 @@ struct ConvertedMesh {
 
 // Owns the arrays a FixedScene points into. Not copyable (the view points here).
 struct ConvertedScene {
-    std::vector<ConvertedMesh> meshes;  // one per object, in objects(scene) order
-    std::vector<FixedMesh> fixed_meshes;
+    // The arrays of the objects: objects of the same mesh and material (one
+    // mesh instanced by several nodes) share theirs.
+    std::vector<ConvertedMesh> meshes;
+    std::vector<FixedMesh> fixed_meshes;  // one per object, in objects(scene) order
+    std::vector<int> arrays_of;           // fixed_meshes[k] points into meshes[arrays_of[k]]
     FixedScene fixed{};
     std::vector<int> frame_of_node;  // host node index -> FixedScene frame index (-1 if not kept)
     int posed_frame = -1;            // the frame of posed_node(scene)

@@ -28,6 +28,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -974,7 +975,9 @@ void check_totals(const Model& m, int mi, const std::string& el) {
         fail(el, plural(indices / 3, "triangle") + in + ": the limit is " + std::to_string(kMaxMeshTriangles));
 }
 
-Mesh load_mesh(const Model& m, int mi, const glm::dmat3& linear, Scene& s) {
+// notes: whether its notices are added (a mesh two nodes instance under
+// different scales is read once for each, its notices said once).
+Mesh load_mesh(const Model& m, int mi, const glm::dmat3& linear, Scene& s, bool notes = true) {
     const std::string el = at("meshes", mi);
     const tinygltf::Mesh& mesh = m.meshes[static_cast<size_t>(mi)];
     if (mesh.primitives.empty()) fail(el, "has no primitives");
@@ -987,6 +990,7 @@ Mesh load_mesh(const Model& m, int mi, const glm::dmat3& linear, Scene& s) {
         fail(el, dropped ? "no triangles left after dropping " + plural(dropped, "degenerate triangle")
                          : "has no triangles");
     finish_normals(r);
+    if (!notes) return Mesh{std::move(r.positions), std::move(r.normals), std::move(r.indices)};
     note_mesh(r, el, dropped, s);
     if (r.positions.size() > kMaxMeshVertices)
         s.notices.push_back(el + ": " + plural(r.positions.size(), "vertex") + ": drawn as batches of at most " +
@@ -1298,10 +1302,29 @@ void build_scene(const Model& m, double aspect, Scene& s) {
     const Roles roles = find_roles(m, gl_of);
     const std::vector<int> meshes = mesh_nodes(m, gl_of, roles, si);
     const std::vector<glm::dmat3> rest = set_transforms(m, gl_of, roles, s);
+    // Each mesh is read once, however many nodes instance it: its material
+    // and notices once; a node whose non-rigid part is that of an earlier
+    // node with the same mesh gets a copy of that node's mesh (convert_scene
+    // then shares the core's arrays), another part reads it again, silently.
+    struct Instance {
+        int mesh;
+        glm::dmat3 bake;
+        size_t object;  // 0: Scene::mesh, k: Scene::more[k - 1]
+    };
+    std::vector<Instance> done;
+    std::map<int, Material> materials;
+    const auto mesh_of = [&](size_t object) -> const Mesh& { return object == 0 ? s.mesh : s.more[object - 1].mesh; };
     for (int node : meshes) {
         const int mi = m.nodes[static_cast<size_t>(gl_of[static_cast<size_t>(node)])].mesh;
-        Object o{node, load_mesh(m, mi, rest[static_cast<size_t>(node)], s), read_material(m, mi, s)};
-        if (node == meshes.front()) {
+        const glm::dmat3& bake = rest[static_cast<size_t>(node)];
+        const size_t object = node == meshes.front() ? 0 : s.more.size() + 1;
+        const auto same = std::find_if(done.begin(), done.end(), [&](const Instance& i) { return i.mesh == mi && i.bake == bake; });
+        const bool seen = std::any_of(done.begin(), done.end(), [&](const Instance& i) { return i.mesh == mi; });
+        Object o{node, same != done.end() ? mesh_of(same->object) : load_mesh(m, mi, bake, s, !seen), Material{}};
+        if (!materials.count(mi)) materials.emplace(mi, read_material(m, mi, s));
+        o.material = materials.at(mi);
+        done.push_back({mi, bake, object});
+        if (object == 0) {
             s.mesh_node = node, s.mesh = std::move(o.mesh), s.material = o.material;
         } else {
             s.more.push_back(std::move(o));
@@ -1328,7 +1351,12 @@ Scene load(const std::string& path, double aspect) {
     const char* text = reinterpret_cast<const char*>(bytes.data());
     const Allowed allowed = glb ? check_json(text + 20, glb->json_size, dir) : check_json(text, bytes.size(), dir);
     build_scene(parse_model(bytes, glb, dir, allowed, s), aspect, s);
-    for (std::string& n : s.notices) n = printable(one_line(n));
+    // Each notice once (a material several meshes share is read for each).
+    std::vector<std::string> notices;
+    std::set<std::string> said;
+    for (const std::string& n : s.notices)
+        if (said.insert(printable(one_line(n))).second) notices.push_back(printable(one_line(n)));
+    s.notices = std::move(notices);
     return s;
 }
 

@@ -13,7 +13,8 @@ namespace qr::host {
 // it), facing away (its back is towards the camera; back faces are not
 // drawn), or too small (it covers no pixel centre). One line, e.g.
 // "the mesh is behind the camera (all 12 triangles nearer than its near plane)"
-// or "of 12 triangles, 4 behind the camera, 8 outside the view".
+// or "of 12 triangles, 4 behind the camera, 8 outside the view" (every
+// object's triangles counted; "every mesh is ..." for a scene of several).
 std::string why_nothing_drawn(const Scene& s, int width, int height);
 
 }  // namespace qr::host

@@ -341,3 +341,97 @@ TEST(Batches, AMeshBeyond16BitIndicesIsDrawnInBatchesWithinOneLevel) {
 }
 
 }  // namespace
+
+namespace {
+
+// Squares in a row, each its own mesh node: with instanced, the nodes "left"
+// and "right" instance mesh 0 and "big" instances it under a scale of 2;
+// without, each node has a mesh of its own holding the same data. No NORMAL
+// and no extras.phong: each mesh and the material have a notice.
+qr::test::Gltf squares(bool instanced) {
+    using qr::test::Gltf;
+    using json = nlohmann::json;
+    Gltf g;
+    const int pos = g.vec3({-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0});
+    const int idx = g.indices<uint16_t>({0, 1, 2, 0, 2, 3}, qr::test::kUShort);
+    json prim = qr::test::primitive(pos, idx);
+    prim["material"] = 0;
+    for (int k = 0; k < (instanced ? 1 : 3); ++k) g.mesh(json::array({prim}), "square");
+    g.doc["materials"] = json::array({json{{"pbrMetallicRoughness", {{"baseColorFactor", {0.9, 0.6, 0.3, 1}}}}}});
+    g.doc["cameras"] = json::array({json{{"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.1}}}}});
+    g.light({{"type", "point"}, {"intensity", 1}});
+    g.node({{"name", "scene"}, {"children", {1, 2, 3, 4, 5}}});
+    g.node({{"name", "left"}, {"mesh", 0}, {"translation", {-2.5, -1.5, 0}}});
+    g.node({{"name", "right"}, {"mesh", instanced ? 0 : 1}, {"translation", {2.5, -1.5, 0}}, {"rotation", {0, 0.2588190451, 0, 0.9659258263}}});
+    g.node({{"name", "big"}, {"mesh", instanced ? 0 : 2}, {"translation", {0, 2, -1}}, {"scale", {2, 1, 1}}});
+    g.node({{"name", "camera"}, {"camera", 0}, {"translation", {0, 0, 12}}});
+    g.node({{"name", "lamp"}, {"translation", {2, 4, 10}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+    return g;
+}
+
+class Instances : public qr::test::TestDir {
+protected:
+    Instances() : TestDir("qr_instances_") {}
+    long count(const std::string& text, const std::string& what) {
+        long n = 0;
+        for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+        return n;
+    }
+};
+
+// A mesh several nodes instance (issue 12) is read once, its notices (and
+// its material's) said once, and the nodes of the same scale share its
+// arrays in the core; the picture is that of copies of the mesh.
+TEST_F(Instances, AMeshTwoNodesInstanceIsReadOnceItsNoticesSaidOnce) {
+    const std::string one = squares(true).write(file("instanced.gltf"));
+    const std::string copies = squares(false).write(file("copies.gltf"));
+    const Scene s = load_gltf_scene(one);
+    ASSERT_EQ(s.more.size(), 2u);
+    const std::string no_normal = "meshes[0]: 1 primitive without NORMAL: computed smooth area-weighted normals";
+    const std::string no_phong = "materials[0]: no extras.phong: the default Phong coefficients (ka 0.1, kd 0.6, ks 0.3, "
+                                 "shininess 100), ambient colour = base colour";
+    EXPECT_EQ(std::count(s.notices.begin(), s.notices.end(), no_normal), 1) << qr::test::all_notices(s);
+    EXPECT_EQ(std::count(s.notices.begin(), s.notices.end(), no_phong), 1) << qr::test::all_notices(s);
+    // "right" is a copy of "left"'s mesh; "big" is the mesh read again under its scale.
+    EXPECT_EQ(s.more[0].mesh.positions, s.mesh.positions);
+    EXPECT_EQ(s.more[1].mesh.positions[2], glm::dvec3(2, 1, 0));
+    const auto c = convert_scene(s);
+    ASSERT_EQ(c->fixed.mesh_count, 3);
+    EXPECT_EQ(c->meshes.size(), 2u);
+    EXPECT_EQ(c->arrays_of, (std::vector<int>{0, 0, 1}));
+    EXPECT_EQ(c->fixed.meshes[0].positions, c->fixed.meshes[1].positions);
+    EXPECT_NE(c->fixed.meshes[0].frame, c->fixed.meshes[1].frame);
+    EXPECT_EQ(c->fixed.vertex_count, 12u);  // each object its own records
+    // The copies' scene: three meshes, the material's notice still once;
+    // the core's arrays are shared by content, so "left" and "right" share theirs.
+    const Scene sc = load_gltf_scene(copies);
+    EXPECT_EQ(std::count(sc.notices.begin(), sc.notices.end(), no_phong), 1) << qr::test::all_notices(sc);
+    EXPECT_EQ(convert_scene(sc)->arrays_of, (std::vector<int>{0, 0, 1}));
+    // The same frames, every mode, within one level of the reference.
+    for (Mode mode : {Mode::diffuse, Mode::gouraud, Mode::phong}) {
+        SimFrame a, b;
+        const ErrorStats e = against_reference(s, mode, 96, &a);
+        SCOPED_TRACE(std::string(mode_name(mode)) + " " + format_stats(e));
+        against_reference(sc, mode, 96, &b);
+        EXPECT_TRUE(a.rgb888 == b.rgb888);
+        EXPECT_TRUE(a.covered == b.covered);
+        EXPECT_LE(e.max_abs, 1);
+        EXPECT_LE(e.only_test + e.only_ref, 4);
+        // Three squares: 2 units at 12 with yfov 0.8 on 96 rows is 19 pixels a side; big is twice as wide.
+        EXPECT_GT(e.covered_both, 4 * 17 * 17);
+        EXPECT_LT(e.covered_both, 4 * 21 * 21);
+    }
+    // The command line: each notice once on stderr, the same image as the copies'.
+    const qr::test::CliRun r = qr::test::run_cli(dir, {"render", one, "--out", file("i.png").string(), "--raw",
+                                                       file("i.raw").string(), "--size", "96x96"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(count(r.err, "notice: " + no_normal + "\n"), 1) << r.err;
+    EXPECT_EQ(count(r.err, "notice: " + no_phong + "\n"), 1) << r.err;
+    const qr::test::CliRun rc = qr::test::run_cli(dir, {"render", copies, "--out", file("c.png").string(), "--raw",
+                                                        file("c.raw").string(), "--size", "96x96"});
+    ASSERT_EQ(rc.exit_code, 0) << rc.err;
+    EXPECT_EQ(qr::test::read_all(file("i.raw")), qr::test::read_all(file("c.raw")));
+    EXPECT_EQ(r.out.substr(r.out.find(':')), rc.out.substr(rc.out.find(':')));  // the same triangles drawn and pixels shaded
+}
+
+}  // namespace

@@ -188,7 +188,7 @@ protected:
 
     // Starts qraster view and finds its window (the only one on this server).
     void start_view(const std::vector<std::string>& args) {
-        std::vector<std::string> argv = {QR_CLI_PATH, "view", QR_DEFAULT_SCENE, "--save-dir", dir.string()};
+        std::vector<std::string> argv = {QR_CLI_PATH, "view", scene_, "--save-dir", dir.string()};
         argv.insert(argv.end(), args.begin(), args.end());
         view_ = spawn(argv, display_, file("view.out"), file("view.err"));
         const auto end = Clock::now() + kPatience;
@@ -251,10 +251,10 @@ protected:
         EXPECT_EQ(wrong, 0) << what << ": " << first;
     }
 
-    // `qraster render` (or compare: its heat map) of the default scene; RGB888.
+    // `qraster render` (or compare: its heat map) of the scene view shows; RGB888.
     std::vector<uint8_t> cli_image(const std::vector<std::string>& args, const std::string& output) {
         std::vector<std::string> a = args;
-        a.insert(a.begin() + 1, QR_DEFAULT_SCENE);
+        a.insert(a.begin() + 1, scene_);
         a.push_back(output);
         a.push_back(file("r.png").string());
         const CliRun r = qr::test::run_cli(dir, a);
@@ -307,6 +307,7 @@ protected:
 
     pid_t xvfb_ = -1, view_ = -1;
     std::string display_, window_;
+    std::string scene_ = QR_DEFAULT_SCENE;  // what start_view shows
 };
 
 TEST_F(View, KeysGiveTheFramesOfRenderForTheSamePoseAndMode) {
@@ -371,6 +372,45 @@ TEST_F(View, TheTurntableTurnsPausesOnAFrameRenderGivesAndClosingTheWindowQuits)
     EXPECT_NE(pose[1], "0,0,0") << "paused before it turned";
     expect_window_renders(240, 240, 1, "phong", pose);
     close_window();
+}
+
+// A frame that draws nothing (issue 12): the title says why while it is
+// shown, and stderr once, for the first such frame, as animate does.
+TEST_F(View, AFrameThatDrawsNothingSaysWhyInTheTitleAndOnceOnStderr) {
+    // A triangle wound clockwise seen from the camera at +Z: its front faces
+    // away until it turns past 90 degrees about Y.
+    scene_ = file("away.gltf").string();
+    qr::test::write_all(scene_,
+                        R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,1]}],)"
+                        R"("nodes":[{"name":"tri","mesh":0},{"name":"cam","camera":0,"translation":[0,0,3]}],)"
+                        R"("cameras":[{"type":"perspective","perspective":{"yfov":0.8,"znear":0.1}}],)"
+                        R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+                        R"("accessors":[{"bufferView":0,"componentType":5126,"type":"VEC3","count":3}],)"
+                        R"("bufferViews":[{"buffer":0,"byteLength":36}],)"
+                        // (-1,-1,0) (0,1,0) (1,-1,0) as little-endian floats
+                        R"("buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,)"
+                        R"(AACAvwAAgL8AAAAAAAAAAAAAgD8AAAAAAACAPwAAgL8AAAAA"}]})");
+    const std::string why =
+        "nothing drawn: the mesh faces away from the camera (1 triangle, seen from the back; back faces are not drawn)";
+    start_view({"--paused", "--size", "64x64", "--zoom", "2", "--rotate", "0,60,0"});
+    wait_title({"paused --rotate 0,60,0 |", " | " + why});
+    expect_window_renders(64, 64, 2, "phong", {"--rotate", "0,60,0"});  // black, as render draws it
+    keys("Right Right Right Right Right Right");  // 120 degrees: its front faces the camera
+    const std::string drawn = wait_title({"paused --rotate 0,120,0 |"});
+    EXPECT_EQ(drawn.find("nothing drawn"), std::string::npos) << drawn;
+    expect_window_renders(64, 64, 2, "phong", {"--rotate", "0,120,0"});
+    const WindowImage lit = screenshot();
+    EXPECT_TRUE(std::any_of(lit.rgb.begin(), lit.rgb.end(), [](uint8_t v) { return v > 0; })) << "nothing drawn at 120 degrees";
+    keys("Left Left Left Left Left Left");  // back to 60: nothing drawn again
+    wait_title({"paused --rotate 0,60,0 |", " | " + why});
+    quit_view();
+    const std::string err = qr::test::read_all(file("view.err"));
+    EXPECT_EQ(err, "qraster: " + scene_ + ": notice: meshes[0]: 1 primitive without NORMAL: computed smooth area-weighted normals\n"
+                   "qraster: " + scene_ + ": notice: meshes[0].primitives[0] has no material: glTF's default (white) with the "
+                   "default Phong coefficients (ka 0.1, kd 0.6, ks 0.3, shininess 100)\n"
+                   "qraster: " + scene_ + ": notice: no light: using a white point light above the mesh and in front of it, at "
+                   "(0, 5.37401, 5.37401) in the scene frame\n"
+                   "qraster: " + scene_ + ": warning: frame 0 (--rotate 0,60,0): " + why + "\n");
 }
 
 class ViewWithoutDisplay : public qr::test::TestDir {

@@ -211,13 +211,12 @@ std::string source(const Options& o, const ConvertedScene& c, const std::vector<
       << "    for (int i = 0; i < 9; ++i) t.rotation.m[i / 3][i % 3] = m[i];\n"
       << "    t.translation.x = tx, t.translation.y = ty, t.translation.z = tz;\n"
       << "    return t;\n}\n\n";
+    // The arrays once each (objects of one mesh and material share them) ...
     for (size_t k = 0; k < c.meshes.size(); ++k) {
         const ConvertedMesh& cm = c.meshes[k];
-        const qr::FixedMesh& fm = f.meshes[k];
-        const qr::FixedMaterial& m = fm.material;
         const std::string n = std::to_string(k);
         auto name = [&](const char* base) { return std::string(base) + n; };
-        s << "// Mesh " << static_cast<long long>(k) << "\n";
+        s << "// Arrays " << static_cast<long long>(k) << "\n";
         array(s, "Position", name("kPositions").c_str(), cm.positions, [](const auto& v) { return vec3(v); }, 4);
         array(s, "Normal", name("kNormals").c_str(), cm.normals, [](const auto& v) { return vec3(v); }, 4);
         array(s, "Index", name("kIndices").c_str(), cm.indices, [](uint16_t v) { return std::to_string(v); }, 18);
@@ -231,7 +230,14 @@ std::string source(const Options& o, const ConvertedScene& c, const std::vector<
                    std::to_string(q.axis[2]) + "}, " + std::to_string(q.cutoff) + "}";
         }, 2);
         array(s, "PowValue", name("kPowValues").c_str(), cm.pow.values, [](uint32_t v) { return std::to_string(v); }, 8);
-        s << "\nconstexpr qr::FixedMesh make_mesh" << n << "() {\n    qr::FixedMesh s{};\n"
+        s << "\n";
+    }
+    // ... and each object.
+    for (size_t k = 0; k < c.fixed_meshes.size(); ++k) {
+        const qr::FixedMesh& fm = f.meshes[k];
+        const qr::FixedMaterial& m = fm.material;
+        const std::string n = std::to_string(c.arrays_of[k]);
+        s << "constexpr qr::FixedMesh make_mesh" << std::to_string(k) << "() {\n    qr::FixedMesh s{};\n"
           << "    s.vertex_count = " << static_cast<long long>(fm.vertex_count) << ";\n"
           << "    s.triangle_count = " << static_cast<long long>(fm.triangle_count) << ";\n"
           << "    s.positions = kPositions" << n << ";\n    s.normals = kNormals" << n << ";\n    s.indices = kIndices" << n
@@ -258,8 +264,8 @@ std::string source(const Options& o, const ConvertedScene& c, const std::vector<
           << "    s.first_record = " << static_cast<long long>(fm.first_record) << ";\n"
           << "    return s;\n}\n\n";
     }
-    s << "constexpr qr::FixedMesh kMeshes[" << static_cast<long long>(c.meshes.size()) << "] = {";
-    for (size_t k = 0; k < c.meshes.size(); ++k) s << (k ? ", " : "") << "make_mesh" << std::to_string(k) << "()";
+    s << "constexpr qr::FixedMesh kMeshes[" << static_cast<long long>(c.fixed_meshes.size()) << "] = {";
+    for (size_t k = 0; k < c.fixed_meshes.size(); ++k) s << (k ? ", " : "") << "make_mesh" << std::to_string(k) << "()";
     s << "};\n\n";
     s << "constexpr qr::FixedScene make_scene() {\n    qr::FixedScene s{};\n"
       << "    s.length_frac = " << static_cast<long long>(f.length_frac) << ";\n"
@@ -336,13 +342,15 @@ int run(const Options& o) {
         // only the posed frame replaced: check it here rather than assume it.
         const auto c = convert(o, posed);
         bool ok = c->fixed.length_frac == base->fixed.length_frac && c->meshes.size() == base->meshes.size() &&
+                  c->arrays_of == base->arrays_of &&
                   c->posed_frame == mesh && c->fixed.frame_count == base->fixed.frame_count &&
                   same(c->fixed.frames[mesh].to_parent, t);
         for (size_t m = 0; ok && m < base->meshes.size(); ++m) {
             const ConvertedMesh &a = c->meshes[m], &b = base->meshes[m];
             ok = same_vec3s(a.positions, b.positions) && same_vec3s(a.normals, b.normals) && a.indices == b.indices &&
-                 a.pow.values == b.pow.values && c->fixed.meshes[m].frame == base->fixed.meshes[m].frame;
+                 a.pow.values == b.pow.values;
         }
+        for (size_t m = 0; ok && m < base->fixed_meshes.size(); ++m) ok = c->fixed.meshes[m].frame == base->fixed.meshes[m].frame;
         for (int i = 0; ok && i < base->fixed.frame_count; ++i)
             ok = c->fixed.frames[i].parent == base->fixed.frames[i].parent &&
                  (i == mesh || same(c->fixed.frames[i].to_parent, base->fixed.frames[i].to_parent));
