@@ -325,15 +325,40 @@ void check_required_extensions(const nlohmann::json& required) {
                                    " not supported, and glTF forbids loading a file without an extension it requires");
 }
 
+// The major and minor numbers of a glTF version "<major>.<minor>" ({-1, -1} if it is not one).
+std::pair<int, int> version_of(const std::string& v) {
+    const size_t dot = v.find('.');
+    const auto digits = [](const std::string& d) { return !d.empty() && d.size() < 6 && d.find_first_not_of("0123456789") == std::string::npos; };
+    if (dot == std::string::npos || !digits(v.substr(0, dot)) || !digits(v.substr(dot + 1))) return {-1, -1};
+    return {std::stoi(v.substr(0, dot)), std::stoi(v.substr(dot + 1))};
+}
+
+// glTF 2.0 (asset): a file of another major version is another format
+// (glTF 1.0 keeps its objects in dictionaries where 2.0 has arrays, which
+// tinygltf would read as a file with nothing in it), and minVersion is the
+// least version a loader must support to load it. This loader reads 2.0.
+void check_version(const JsonFacts& f) {
+    const std::string hint = "; convert it to glTF 2.0 (gltf-pipeline, for one, upgrades glTF 1.0 files)";
+    if (!f.version.empty() && version_of(f.version).first != 2)
+        fail("asset.version", quoted(f.version) + ": " +
+                                  (version_of(f.version).first < 0 ? std::string("not a glTF version")
+                                                                   : "glTF " + f.version + " is not supported, only glTF 2.0") +
+                                  hint);
+    if (!f.min_version.empty() && version_of(f.min_version) != std::pair<int, int>(2, 0))
+        fail("asset.minVersion", quoted(f.min_version) + ": the file needs a loader of that glTF version; this one reads glTF 2.0");
+}
+
 // The JSON is streamed once here (json_precheck.h) and parsed once, by tinygltf.
-Allowed check_json(const char* text, size_t size, const std::string& dir) {
+Allowed check_json(const char* text, size_t size, const std::string& dir, std::vector<std::string>* gltf1) {
     JsonFacts facts;
     try {
         facts = precheck_json(text, size);
     } catch (const JsonRefusal& r) {
         fail(r.element, one_line(r.problem));  // malformed: the same parser and message tinygltf would give
     }
+    check_version(facts);
     check_required_extensions(facts.extensions_required);
+    *gltf1 = std::move(facts.gltf1_properties);
     Allowed allowed;
     const nlohmann::json& buffers = facts.buffers;
     if (!buffers.is_array()) return allowed;
@@ -1349,8 +1374,18 @@ Scene load(const std::string& path, double aspect) {
         fail("GLB header", "bad magic: not a binary glTF file");
     const std::string dir = folder_of(path);
     const char* text = reinterpret_cast<const char*>(bytes.data());
-    const Allowed allowed = glb ? check_json(text + 20, glb->json_size, dir) : check_json(text, bytes.size(), dir);
-    build_scene(parse_model(bytes, glb, dir, allowed, s), aspect, s);
+    std::vector<std::string> gltf1;
+    const Allowed allowed = glb ? check_json(text + 20, glb->json_size, dir, &gltf1) : check_json(text, bytes.size(), dir, &gltf1);
+    // glTF 1.0 properties in a file that says 2.0: said first (a failure below may be their doing).
+    const std::string old = gltf1.empty() ? "" : join(gltf1, ", ") + (gltf1.size() == 1 ? " is a glTF 1.0 property" : " are glTF 1.0 properties") +
+                                                 ", ignored: glTF 2.0 has node.mesh and material.pbrMetallicRoughness";
+    if (!old.empty()) s.notices.push_back(old);
+    try {
+        build_scene(parse_model(bytes, glb, dir, allowed, s), aspect, s);
+    } catch (const Bad& b) {
+        if (old.empty()) throw;
+        throw Bad{b.element, b.problem + " (" + old + ")"};
+    }
     // Each notice once (a material several meshes share is read for each).
     std::vector<std::string> notices;
     std::set<std::string> said;

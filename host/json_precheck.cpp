@@ -100,6 +100,8 @@ public:
     bool number_float(json::number_float_t v, const json::string_t&) { return scalar(json(v)); }
     bool binary(json::binary_t&) { return scalar(json()); }  // only binary formats have these
     bool string(json::string_t& v) {
+        if (levels_.size() == 2 && !levels_[0].array && levels_[0].key == "asset")  // version, minVersion (cut)
+            return scalar(json(v.substr(0, 64)), true);
         if (!capturing()) return scalar(json(), true);
         return scalar(v.rfind("data:", 0) == 0 ? json("data:") : json(std::move(v)), true);
     }
@@ -186,6 +188,12 @@ private:
             c += extra ? (p.array ? kExtraElement : kExtraMember) : p.array && !container && !string ? kArrayNumber : 0;
         }
         facts_.load_bytes += c;
+        if (levels_.size() == 3 && !levels_[0].array && levels_[1].array && !levels_[2].array) {
+            const std::string &array = levels_[0].key, &key = levels_[2].key;
+            if (((array == "nodes" && key == "meshes") || (array == "materials" && (key == "technique" || key == "values"))) &&
+                facts_.gltf1_properties.size() < 4)
+                facts_.gltf1_properties.push_back(array + "[" + std::to_string(levels_[1].count - 1) + "]." + key);
+        }
         if (levels_.size() == 1 && !levels_[0].array) {
             next_top();
             top_.key = levels_[0].key;
@@ -214,6 +222,10 @@ private:
     bool scalar(json value, bool string = false) {
         if (beyond_ > 0) return true;
         account(false, string);
+        if (string && levels_.size() == 2 && !levels_[0].array && levels_[0].key == "asset" && !levels_[1].array) {
+            if (levels_[1].key == "version") facts_.version = value.get<std::string>();
+            if (levels_[1].key == "minVersion") facts_.min_version = value.get<std::string>();
+        }
         if (capturing()) {
             keep(std::move(value));
             kept_.pop_back();

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace qr::host {
 
@@ -32,6 +33,13 @@ struct JsonFacts {
     nlohmann::json buffers;
     // The top-level "extensionsRequired" value as parsed (null if absent).
     nlohmann::json extensions_required;
+    // asset.version and asset.minVersion when they are strings ("" if not).
+    std::string version, min_version;
+    // glTF 1.0 properties in the file, the first few ("nodes[1].meshes",
+    // "materials[0].technique", "materials[0].values"): glTF 2.0 has none of
+    // them, tinygltf ignores them, so a file that mixes the two versions
+    // loses what they say.
+    std::vector<std::string> gltf1_properties;
     std::uint64_t load_bytes = 0;  // the estimate checked against kMaxJsonLoadBytes
     int depth = 0;                 // the deepest nesting
 };

@@ -418,6 +418,51 @@ TEST_F(GltfScene, ImagesAndTexturesIgnoredAndNeverRead) {
     for (const auto& n : t.notices) EXPECT_EQ(n.rfind("tinygltf", 0), std::string::npos) << n;
 }
 
+// A glTF 1.0 file (objects in dictionaries, as older sample models are) is
+// refused for its version, not as "the file has no scene"; a 2.0 file with
+// glTF 1.0 properties (a node's "meshes", a material's "technique" and
+// "values") says they are ignored, and a failure they cause names them.
+TEST_F(GltfScene, Gltf1FilesAreRefusedForTheirVersionAndItsPropertiesNamed) {
+    const std::string hint = "; convert it to glTF 2.0 (gltf-pipeline, for one, upgrades glTF 1.0 files)";
+    const std::string v1 = file("v1.gltf").string();
+    write_text(v1, R"({"asset":{"version":"1.0"},"scene":"s","scenes":{"s":{"nodes":["n"]}},"nodes":{"n":{"meshes":["m"]}},)"
+                   R"("meshes":{"m":{"primitives":[]}}})");
+    EXPECT_EQ(load_error(v1), v1 + ": asset.version: \"1.0\": glTF 1.0 is not supported, only glTF 2.0" + hint);
+    for (const auto& [version, problem] : std::vector<std::pair<std::string, std::string>>{
+             {"1.1", "\"1.1\": glTF 1.1 is not supported, only glTF 2.0" + hint},
+             {"3.0", "\"3.0\": glTF 3.0 is not supported, only glTF 2.0" + hint},
+             {"two", "\"two\": not a glTF version" + hint}}) {
+        Gltf g = triangle_scene();
+        g.doc["asset"]["version"] = version;
+        const std::string path = g.write(file("a.gltf"));
+        EXPECT_EQ(load_error(path), path + ": asset.version: " + problem);
+    }
+    Gltf m = triangle_scene();
+    m.doc["asset"]["minVersion"] = "2.1";
+    EXPECT_EQ(load_error(m.write(file("m.gltf"))), file("m.gltf").string() +
+                                                       ": asset.minVersion: \"2.1\": the file needs a loader of that glTF "
+                                                       "version; this one reads glTF 2.0");
+    Gltf ok = triangle_scene();
+    ok.doc["asset"]["version"] = "2.1";  // a later 2.x: loaded
+    ok.doc["asset"]["minVersion"] = "2.0";
+    EXPECT_EQ(load_error(ok.write(file("ok.gltf"))), "(loaded without error)");
+    // Version 2.0 with a glTF 1.0 node: no mesh for glTF 2.0, and the failure says why.
+    Gltf h = triangle_scene();
+    h.doc["nodes"][1].erase("mesh");
+    h.doc["nodes"][1]["meshes"] = json::array({0});
+    EXPECT_EQ(load_error(h.write(file("h.gltf"))),
+              file("h.gltf").string() + ": scenes[0]: no node of the scene has a mesh (nodes[1].meshes is a glTF 1.0 "
+                                        "property, ignored: glTF 2.0 has node.mesh and material.pbrMetallicRoughness)");
+    // A glTF 1.0 material: loaded with glTF's default colour, and a notice naming its properties.
+    Gltf t = triangle_scene();
+    t.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    t.doc["materials"] = json::array({json{{"technique", 0}, {"values", {{"diffuse", {0.8, 0, 0, 1}}}}}});
+    const Scene s = qr::host::load_gltf_scene(t.write(file("t.gltf")));
+    EXPECT_EQ(s.notices.at(0), "materials[0].technique, materials[0].values are glTF 1.0 properties, ignored: glTF 2.0 has "
+                               "node.mesh and material.pbrMetallicRoughness")
+        << all_notices(s);
+}
+
 // glTF 2.0 3.12: a file requiring an extension the loader does not support
 // must not be loaded; one line names it (issue 12).
 TEST_F(GltfScene, RequiredExtensionsNotSupportedAreRefused) {
