@@ -1384,7 +1384,7 @@ Scene load(const std::string& path, double aspect) {
         build_scene(parse_model(bytes, glb, dir, allowed, s), aspect, s);
     } catch (const Bad& b) {
         if (old.empty()) throw;
-        throw Bad{b.element, b.problem + " (" + old + ")"};
+        throw Bad{b.element, b.problem + " (the file has glTF 1.0 properties: " + join(gltf1, ", ") + ")"};
     }
     // Each notice once (a material several meshes share is read for each).
     std::vector<std::string> notices;

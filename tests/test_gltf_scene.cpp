@@ -451,8 +451,8 @@ TEST_F(GltfScene, Gltf1FilesAreRefusedForTheirVersionAndItsPropertiesNamed) {
     h.doc["nodes"][1].erase("mesh");
     h.doc["nodes"][1]["meshes"] = json::array({0});
     EXPECT_EQ(load_error(h.write(file("h.gltf"))),
-              file("h.gltf").string() + ": scenes[0]: no node of the scene has a mesh (nodes[1].meshes is a glTF 1.0 "
-                                        "property, ignored: glTF 2.0 has node.mesh and material.pbrMetallicRoughness)");
+              file("h.gltf").string() + ": scenes[0]: no node of the scene has a mesh (the file has glTF 1.0 properties: "
+                                        "nodes[1].meshes)");
     // A glTF 1.0 material: loaded with glTF's default colour, and a notice naming its properties.
     Gltf t = triangle_scene();
     t.doc["meshes"][0]["primitives"][0]["material"] = 0;
