@@ -328,7 +328,9 @@ void check_required_extensions(const nlohmann::json& required) {
 // The major and minor numbers of a glTF version "<major>.<minor>" ({-1, -1} if it is not one).
 std::pair<int, int> version_of(const std::string& v) {
     const size_t dot = v.find('.');
-    const auto digits = [](const std::string& d) { return !d.empty() && d.size() < 6 && d.find_first_not_of("0123456789") == std::string::npos; };
+    const auto digits = [](const std::string& d) {
+        return !d.empty() && d.size() < 6 && d.find_first_not_of("0123456789") == std::string::npos;
+    };
     if (dot == std::string::npos || !digits(v.substr(0, dot)) || !digits(v.substr(dot + 1))) return {-1, -1};
     return {std::stoi(v.substr(0, dot)), std::stoi(v.substr(dot + 1))};
 }
@@ -1343,7 +1345,8 @@ void build_scene(const Model& m, double aspect, Scene& s) {
         const int mi = m.nodes[static_cast<size_t>(gl_of[static_cast<size_t>(node)])].mesh;
         const glm::dmat3& bake = rest[static_cast<size_t>(node)];
         const size_t object = node == meshes.front() ? 0 : s.more.size() + 1;
-        const auto same = std::find_if(done.begin(), done.end(), [&](const Instance& i) { return i.mesh == mi && i.bake == bake; });
+        const auto same =
+            std::find_if(done.begin(), done.end(), [&](const Instance& i) { return i.mesh == mi && i.bake == bake; });
         const bool seen = std::any_of(done.begin(), done.end(), [&](const Instance& i) { return i.mesh == mi; });
         Object o{node, same != done.end() ? mesh_of(same->object) : load_mesh(m, mi, bake, s, !seen), Material{}};
         if (!materials.count(mi)) materials.emplace(mi, read_material(m, mi, s));
@@ -1377,8 +1380,10 @@ Scene load(const std::string& path, double aspect) {
     std::vector<std::string> gltf1;
     const Allowed allowed = glb ? check_json(text + 20, glb->json_size, dir, &gltf1) : check_json(text, bytes.size(), dir, &gltf1);
     // glTF 1.0 properties in a file that says 2.0: said first (a failure below may be their doing).
-    const std::string old = gltf1.empty() ? "" : join(gltf1, ", ") + (gltf1.size() == 1 ? " is a glTF 1.0 property" : " are glTF 1.0 properties") +
-                                                 ", ignored: glTF 2.0 has node.mesh and material.pbrMetallicRoughness";
+    const std::string old = gltf1.empty() ? ""
+                                          : join(gltf1, ", ") +
+                                                (gltf1.size() == 1 ? " is a glTF 1.0 property" : " are glTF 1.0 properties") +
+                                                ", ignored: glTF 2.0 has node.mesh and material.pbrMetallicRoughness";
     if (!old.empty()) s.notices.push_back(old);
     try {
         build_scene(parse_model(bytes, glb, dir, allowed, s), aspect, s);

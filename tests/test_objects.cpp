@@ -362,7 +362,10 @@ qr::test::Gltf squares(bool instanced) {
     g.light({{"type", "point"}, {"intensity", 1}});
     g.node({{"name", "scene"}, {"children", {1, 2, 3, 4, 5}}});
     g.node({{"name", "left"}, {"mesh", 0}, {"translation", {-2.5, -1.5, 0}}});
-    g.node({{"name", "right"}, {"mesh", instanced ? 0 : 1}, {"translation", {2.5, -1.5, 0}}, {"rotation", {0, 0.2588190451, 0, 0.9659258263}}});
+    g.node({{"name", "right"},  // turned 30 degrees about Y
+            {"mesh", instanced ? 0 : 1},
+            {"translation", {2.5, -1.5, 0}},
+            {"rotation", {0, 0.2588190451, 0, 0.9659258263}}});
     g.node({{"name", "big"}, {"mesh", instanced ? 0 : 2}, {"translation", {0, 2, -1}}, {"scale", {2, 1, 1}}});
     g.node({{"name", "camera"}, {"camera", 0}, {"translation", {0, 0, 12}}});
     g.node({{"name", "lamp"}, {"translation", {2, 4, 10}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
