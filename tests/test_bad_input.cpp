@@ -587,6 +587,25 @@ TEST_F(BadInput, NothingDrawnBecauseTooSmall) {
               "the mesh is too small to cover a pixel centre (1 triangle, between pixel centres)");
 }
 
+// Every object's triangles are counted (issue 12): a second object, the
+// same triangle under another node, outside the view while the first is
+// behind the camera.
+TEST_F(BadInput, NothingDrawnCountsEveryObject) {
+    Gltf g = triangle_scene();
+    g.doc["nodes"][0]["children"].push_back(2);
+    g.node({{"name", "tri2"}, {"mesh", 0}});
+    Scene s = qr::host::load_gltf_scene(g.write(file("x.gltf")));
+    ASSERT_EQ(s.more.size(), 1u);
+    const glm::dvec3 cam = s.nodes[static_cast<size_t>(s.camera.node)].translation;
+    s.nodes[static_cast<size_t>(s.mesh_node)].translation = cam + glm::dvec3(0, 0, 1);         // behind the camera
+    s.nodes[static_cast<size_t>(s.more[0].node)].translation = cam + glm::dvec3(100, 0, -10);  // far to its right
+    const auto f = qr::host::simulate(*qr::host::convert_scene(s), qr::Shading::phong, qr::host::PixelFormat::rgb888, 16, 16);
+    EXPECT_EQ(f.stats.shaded, 0u);
+    EXPECT_EQ(qr::host::why_nothing_drawn(s, 16, 16), "of 2 triangles, 1 behind the camera, 1 outside the view");
+    s.nodes[static_cast<size_t>(s.mesh_node)].translation = cam + glm::dvec3(-100, 0, -10);  // far to its left
+    EXPECT_EQ(qr::host::why_nothing_drawn(s, 16, 16), "every mesh is outside the view (all 2 triangles beyond its edges)");
+}
+
 // A closed cube of half-size 1 around the origin, faces counter-clockwise seen from outside.
 qr::host::Mesh cube() {
     qr::host::Mesh m;
