@@ -404,7 +404,11 @@ TEST_F(View, AFrameThatDrawsNothingSaysWhyInTheTitleAndOnceOnStderr) {
     keys("Left Left Left Left Left Left");  // back to 60: nothing drawn again
     wait_title({"paused --rotate 0,60,0 |", " | " + why});
     quit_view();
-    const std::string err = qr::test::read_all(file("view.err"));
+    // qraster's lines (a sanitizer build adds its report of suppressions at exit).
+    std::istringstream lines(qr::test::read_all(file("view.err")));
+    std::string err;
+    for (std::string line; std::getline(lines, line);)
+        if (line.rfind("qraster: ", 0) == 0) err += line + "\n";
     EXPECT_EQ(err, "qraster: " + scene_ + ": notice: meshes[0]: 1 primitive without NORMAL: computed smooth area-weighted normals\n"
                    "qraster: " + scene_ + ": notice: meshes[0].primitives[0] has no material: glTF's default (white) with the "
                    "default Phong coefficients (ka 0.1, kd 0.6, ks 0.3, shininess 100)\n"
