@@ -28,6 +28,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -324,15 +325,42 @@ void check_required_extensions(const nlohmann::json& required) {
                                    " not supported, and glTF forbids loading a file without an extension it requires");
 }
 
+// The major and minor numbers of a glTF version "<major>.<minor>" ({-1, -1} if it is not one).
+std::pair<int, int> version_of(const std::string& v) {
+    const size_t dot = v.find('.');
+    const auto digits = [](const std::string& d) {
+        return !d.empty() && d.size() < 6 && d.find_first_not_of("0123456789") == std::string::npos;
+    };
+    if (dot == std::string::npos || !digits(v.substr(0, dot)) || !digits(v.substr(dot + 1))) return {-1, -1};
+    return {std::stoi(v.substr(0, dot)), std::stoi(v.substr(dot + 1))};
+}
+
+// glTF 2.0 (asset): a file of another major version is another format
+// (glTF 1.0 keeps its objects in dictionaries where 2.0 has arrays, which
+// tinygltf would read as a file with nothing in it), and minVersion is the
+// least version a loader must support to load it. This loader reads 2.0.
+void check_version(const JsonFacts& f) {
+    const std::string hint = "; convert it to glTF 2.0 (gltf-pipeline, for one, upgrades glTF 1.0 files)";
+    if (!f.version.empty() && version_of(f.version).first != 2)
+        fail("asset.version", quoted(f.version) + ": " +
+                                  (version_of(f.version).first < 0 ? std::string("not a glTF version")
+                                                                   : "glTF " + f.version + " is not supported, only glTF 2.0") +
+                                  hint);
+    if (!f.min_version.empty() && version_of(f.min_version) != std::pair<int, int>(2, 0))
+        fail("asset.minVersion", quoted(f.min_version) + ": the file needs a loader of that glTF version; this one reads glTF 2.0");
+}
+
 // The JSON is streamed once here (json_precheck.h) and parsed once, by tinygltf.
-Allowed check_json(const char* text, size_t size, const std::string& dir) {
+Allowed check_json(const char* text, size_t size, const std::string& dir, std::vector<std::string>* gltf1) {
     JsonFacts facts;
     try {
         facts = precheck_json(text, size);
     } catch (const JsonRefusal& r) {
         fail(r.element, one_line(r.problem));  // malformed: the same parser and message tinygltf would give
     }
+    check_version(facts);
     check_required_extensions(facts.extensions_required);
+    *gltf1 = std::move(facts.gltf1_properties);
     Allowed allowed;
     const nlohmann::json& buffers = facts.buffers;
     if (!buffers.is_array()) return allowed;
@@ -974,7 +1002,9 @@ void check_totals(const Model& m, int mi, const std::string& el) {
         fail(el, plural(indices / 3, "triangle") + in + ": the limit is " + std::to_string(kMaxMeshTriangles));
 }
 
-Mesh load_mesh(const Model& m, int mi, const glm::dmat3& linear, Scene& s) {
+// notes: whether its notices are added (a mesh two nodes instance under
+// different scales is read once for each, its notices said once).
+Mesh load_mesh(const Model& m, int mi, const glm::dmat3& linear, Scene& s, bool notes = true) {
     const std::string el = at("meshes", mi);
     const tinygltf::Mesh& mesh = m.meshes[static_cast<size_t>(mi)];
     if (mesh.primitives.empty()) fail(el, "has no primitives");
@@ -987,6 +1017,7 @@ Mesh load_mesh(const Model& m, int mi, const glm::dmat3& linear, Scene& s) {
         fail(el, dropped ? "no triangles left after dropping " + plural(dropped, "degenerate triangle")
                          : "has no triangles");
     finish_normals(r);
+    if (!notes) return Mesh{std::move(r.positions), std::move(r.normals), std::move(r.indices)};
     note_mesh(r, el, dropped, s);
     if (r.positions.size() > kMaxMeshVertices)
         s.notices.push_back(el + ": " + plural(r.positions.size(), "vertex") + ": drawn as batches of at most " +
@@ -1298,10 +1329,30 @@ void build_scene(const Model& m, double aspect, Scene& s) {
     const Roles roles = find_roles(m, gl_of);
     const std::vector<int> meshes = mesh_nodes(m, gl_of, roles, si);
     const std::vector<glm::dmat3> rest = set_transforms(m, gl_of, roles, s);
+    // Each mesh is read once, however many nodes instance it: its material
+    // and notices once; a node whose non-rigid part is that of an earlier
+    // node with the same mesh gets a copy of that node's mesh (convert_scene
+    // then shares the core's arrays), another part reads it again, silently.
+    struct Instance {
+        int mesh;
+        glm::dmat3 bake;
+        size_t object;  // 0: Scene::mesh, k: Scene::more[k - 1]
+    };
+    std::vector<Instance> done;
+    std::map<int, Material> materials;
+    const auto mesh_of = [&](size_t object) -> const Mesh& { return object == 0 ? s.mesh : s.more[object - 1].mesh; };
     for (int node : meshes) {
         const int mi = m.nodes[static_cast<size_t>(gl_of[static_cast<size_t>(node)])].mesh;
-        Object o{node, load_mesh(m, mi, rest[static_cast<size_t>(node)], s), read_material(m, mi, s)};
-        if (node == meshes.front()) {
+        const glm::dmat3& bake = rest[static_cast<size_t>(node)];
+        const size_t object = node == meshes.front() ? 0 : s.more.size() + 1;
+        const auto same =
+            std::find_if(done.begin(), done.end(), [&](const Instance& i) { return i.mesh == mi && i.bake == bake; });
+        const bool seen = std::any_of(done.begin(), done.end(), [&](const Instance& i) { return i.mesh == mi; });
+        Object o{node, same != done.end() ? mesh_of(same->object) : load_mesh(m, mi, bake, s, !seen), Material{}};
+        if (!materials.count(mi)) materials.emplace(mi, read_material(m, mi, s));
+        o.material = materials.at(mi);
+        done.push_back({mi, bake, object});
+        if (object == 0) {
             s.mesh_node = node, s.mesh = std::move(o.mesh), s.material = o.material;
         } else {
             s.more.push_back(std::move(o));
@@ -1326,9 +1377,26 @@ Scene load(const std::string& path, double aspect) {
         fail("GLB header", "bad magic: not a binary glTF file");
     const std::string dir = folder_of(path);
     const char* text = reinterpret_cast<const char*>(bytes.data());
-    const Allowed allowed = glb ? check_json(text + 20, glb->json_size, dir) : check_json(text, bytes.size(), dir);
-    build_scene(parse_model(bytes, glb, dir, allowed, s), aspect, s);
-    for (std::string& n : s.notices) n = printable(one_line(n));
+    std::vector<std::string> gltf1;
+    const Allowed allowed = glb ? check_json(text + 20, glb->json_size, dir, &gltf1) : check_json(text, bytes.size(), dir, &gltf1);
+    // glTF 1.0 properties in a file that says 2.0: said first (a failure below may be their doing).
+    const std::string old = gltf1.empty() ? ""
+                                          : join(gltf1, ", ") +
+                                                (gltf1.size() == 1 ? " is a glTF 1.0 property" : " are glTF 1.0 properties") +
+                                                ", ignored: glTF 2.0 has node.mesh and material.pbrMetallicRoughness";
+    if (!old.empty()) s.notices.push_back(old);
+    try {
+        build_scene(parse_model(bytes, glb, dir, allowed, s), aspect, s);
+    } catch (const Bad& b) {
+        if (old.empty()) throw;
+        throw Bad{b.element, b.problem + " (the file has glTF 1.0 properties: " + join(gltf1, ", ") + ")"};
+    }
+    // Each notice once (a material several meshes share is read for each).
+    std::vector<std::string> notices;
+    std::set<std::string> said;
+    for (const std::string& n : s.notices)
+        if (said.insert(printable(one_line(n))).second) notices.push_back(printable(one_line(n)));
+    s.notices = std::move(notices);
     return s;
 }
 
