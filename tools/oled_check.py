@@ -2,7 +2,8 @@
 """tools/oled_check.py - the lm3s6965evb firmware's OLED against the host simulator.
 
   oled_check.py --elf qraster_lm3s.elf --host-qraster QRASTER --scene SCENE.gltf
-                --pose X,Y,Z --work DIR [--qemu qemu-system-arm] [--timeout S] [--png OUT.png]
+                --pose X,Y,Z --strip-rows N --work DIR [--qemu qemu-system-arm] [--timeout S]
+                [--png OUT.png]
 
 1. The host simulator renders the pose in phong mode at 128x64 in the GRAY4
    format (`qraster render --format gray4 --size 128x64 --gray-raw`).
@@ -12,13 +13,19 @@
 3. `screendump` over the monitor writes what QEMU's SSD0323 model shows: a PPM
    of 512x256 (hw/display/ssd0323.c draws each panel pixel as a MAGNIFY = 4
    square, grey level i as the 8-bit value 17 * i on a 32-bit surface).
-4. Every 4x4 square must be one uniform grey 17 * i; i must equal the host's
+4. The firmware's UART report must say that the frame's data went out from
+   the SSI0 interrupt: "interrupt_bytes=B ... interrupt_strips=S ...
+   interrupts=E polled_data_bytes=P" with B = 128 * 64 / 2 (two pixels a
+   byte), S = 64 / N strips, E >= S and P = 0 (no data byte of the frame
+   written by polling).
+5. Every 4x4 square must be one uniform grey 17 * i; i must equal the host's
    level at that pixel, for all 128x64 pixels.
 With --png the capture is also converted to PNG (ImageMagick `convert`).
 Exit status 0 only if all of it holds; a mismatch lists the first pixels.
 """
 import argparse
 import os
+import re
 import select
 import shutil
 import socket
@@ -81,6 +88,25 @@ def capture_to_levels(w, h, rgb):
     return bytes(levels)
 
 
+def check_interrupt_fed(log, strip_rows):
+    """The frame's data bytes all from the SSI0 interrupt, strip by strip."""
+    m = re.search(r"interrupt_bytes=(\d+) .*interrupt_strips=(\d+) .*interrupts=(\d+) polled_data_bytes=(\d+)", log)
+    if not m:
+        fail("the firmware's report has no 'interrupt_bytes=... interrupt_strips=... interrupts=... polled_data_bytes=...' line")
+    got_bytes, strips, entries, polled = map(int, m.groups())
+    want_bytes, want_strips = W * H // 2, H // strip_rows
+    if got_bytes != want_bytes:
+        fail(f"the SSI0 interrupt sent {got_bytes} data bytes, expected the frame's {want_bytes} (128x64, two pixels a byte)")
+    if strips != want_strips:
+        fail(f"the SSI0 interrupt finished {strips} strips, expected {want_strips} ({H} rows / {strip_rows})")
+    if entries < strips:
+        fail(f"{entries} SSI0 interrupts for {strips} strips: expected at least one a strip")
+    if polled:
+        fail(f"{polled} data bytes of the frame were written by polling, expected 0")
+    print(f"oled_check: the frame's {got_bytes} data bytes went out from the SSI0 interrupt in {strips} strips "
+          f"({entries} interrupts), none polled")
+
+
 def monitor_command(sock_path, command, deadline):
     s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     while True:
@@ -114,11 +140,14 @@ def main():
     ap.add_argument("--host-qraster", required=True)
     ap.add_argument("--scene", required=True)
     ap.add_argument("--pose", required=True)
+    ap.add_argument("--strip-rows", type=int, required=True)
     ap.add_argument("--work", required=True)
     ap.add_argument("--qemu", default="qemu-system-arm")
     ap.add_argument("--timeout", type=float, default=50)
     ap.add_argument("--png")
     a = ap.parse_args()
+    if a.strip_rows < 1 or H % a.strip_rows:
+        fail(f"--strip-rows {a.strip_rows}: expected a divisor of the {H} rows")
     for f in (a.elf, a.scene):
         if not os.path.isfile(f):
             fail(f"{f}: no such file")
@@ -161,6 +190,7 @@ def main():
         print(log.decode(errors="replace").replace("\r", "").rstrip())
         if DONE not in log:
             fail("the firmware reports that the OLED update failed")
+        check_interrupt_fed(log.decode(errors="replace"), a.strip_rows)
         s, reply = monitor_command(sock, f"screendump {ppm}", deadline)
         s.sendall(b"quit\n")
         try:

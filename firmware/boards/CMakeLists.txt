@@ -22,7 +22,10 @@ set(QR_FIRMWARE_SCENE "${PROJECT_SOURCE_DIR}/assets/bunny.gltf" CACHE FILEPATH "
 set(QR_FIRMWARE_POSES "0,0,0;0,30,0;0,-45,10" CACHE STRING
     "mps2: poses of the mesh (rotate X,Y,Z degrees), ;-separated; pose 0 is the benchmark's")
 set(QR_OLED_POSE "0,30,0" CACHE STRING "lm3s: pose of the mesh shown on the OLED (rotate X,Y,Z degrees)")
-set(QR_OLED_CACHE_BYTES 30720 CACHE STRING "lm3s: bytes of the 64 KB of RAM given to the vertex cache")
+# lm3s: 8 strips of 8 rows; two colour strips (GRAY4, a byte a pixel) and a
+# depth strip are 4 KB. The cache: see docs/firmware.md ("The OLED").
+set(QR_OLED_STRIP_ROWS 8 CACHE STRING "lm3s: rows per strip (one strip renders while the SSI0 interrupt sends the other)")
+set(QR_OLED_CACHE_SLOTS 128 CACHE STRING "lm3s: vertex records of the direct-mapped cache")
 # 40 rows: 6 strips a frame; two colour strips and a depth strip take 56 KB of
 # the 264 KB next to the 80 KB of vertex records.
 set(QR_PICO_STRIP_ROWS 40 CACHE STRING "pico: rows per strip (each strip renders while DMA sends the previous one)")
@@ -112,6 +115,37 @@ function(qr_scene_data out_stem size)
   qr_scene_data_of(${out_stem} ${QR_FIRMWARE_SCENE} ${size} ${ARGN})
 endfunction()
 
+# qr_check_strip_rows(VAR SIZE RAM CHIP LABEL BYTES_PER_PIXEL): VAR's value (a
+# strip height) must be a whole number of rows that divides the frame's rows,
+# and its strips (LABEL, BYTES_PER_PIXEL: colour strips + depth, per pixel)
+# must fit CHIP's RAM: else a configure error naming the value.
+function(qr_check_strip_rows var size ram chip label bytes_per_pixel)
+  set(rows "${${var}}")
+  string(REPLACE "x" ";" wh ${size})
+  list(GET wh 0 w)
+  list(GET wh 1 h)
+  if(NOT rows MATCHES "^[0-9]+$" OR rows EQUAL 0 OR rows GREATER h)
+    message(FATAL_ERROR " ${var}=${rows}: expected a whole number of rows in 1..${h}")
+  endif()
+  math(EXPR rest "${h} % ${rows}")
+  if(NOT rest EQUAL 0)
+    set(divisors "")
+    foreach(d RANGE 1 ${h})
+      math(EXPR r "${h} % ${d}")
+      if(r EQUAL 0)
+        list(APPEND divisors ${d})
+      endif()
+    endforeach()
+    string(REPLACE ";" " " divisors "${divisors}")
+    message(FATAL_ERROR " ${var}=${rows}: does not divide the ${h} rows of the ${size} frame (it divides by ${divisors})")
+  endif()
+  math(EXPR strip_bytes "${w} * ${rows} * ${bytes_per_pixel}")
+  if(strip_bytes GREATER ram)
+    math(EXPR over "${strip_bytes} - ${ram}")
+    message(FATAL_ERROR " ${var}=${rows}: ${label} of ${w}x${rows} take ${strip_bytes} B, ${over} B more than the ${chip} ${ram} B of RAM")
+  endif()
+endfunction()
+
 # Every final ELF: check the symbols (no float, heap or exceptions) and print the size.
 set(QR_CHECK_ELF ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_elf.cmake)
 set(QR_FIRMWARE_ELFS "")
@@ -195,14 +229,16 @@ elseif(QR_BOARD STREQUAL "lm3s6965evb")
   if(NOT QR_MCU_CPU STREQUAL "cortex-m3")
     message(FATAL_ERROR "lm3s6965evb is a Cortex-M3: set QR_MCU_CPU=cortex-m3")
   endif()
+  # Two colour strips (a byte a pixel) and a depth strip (2 bytes) in the 64 KB.
+  qr_check_strip_rows(QR_OLED_STRIP_ROWS 128x64 65536 "LM3S6965's" "two colour strips and a depth strip" 4)
   set(gen ${CMAKE_CURRENT_BINARY_DIR}/lm3s_scene/scene_data)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lm3s_scene)
-  qr_scene_data(${gen} 128x64 ${QR_OLED_POSE})
+  qr_scene_data(${gen} 128x64 ${QR_OLED_POSE} CACHE_SLOTS ${QR_OLED_CACHE_SLOTS})
   qr_firmware(qraster_lm3s ${CMAKE_CURRENT_SOURCE_DIR}/lm3s6965evb/lm3s6965evb.ld
     lm3s6965evb/main.cpp lm3s6965evb/pl022_transport.cpp lm3s6965evb/uart.cpp
     ${PROJECT_SOURCE_DIR}/firmware/display/ssd0323.cpp ${gen}.cpp)
   target_include_directories(qraster_lm3s PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/lm3s_scene lm3s6965evb)
-  target_compile_definitions(qraster_lm3s PRIVATE QR_OLED_CACHE_BYTES=${QR_OLED_CACHE_BYTES})
+  target_compile_definitions(qraster_lm3s PRIVATE QR_OLED_STRIP_ROWS=${QR_OLED_STRIP_ROWS})
   target_link_libraries(qraster_lm3s PRIVATE qraster_pipeline_gray4 qraster_shaders)
 
   # (b) The OLED as QEMU shows it (screendump, MAGNIFY 4 undone) against the
@@ -210,7 +246,7 @@ elseif(QR_BOARD STREQUAL "lm3s6965evb")
   add_test(NAME firmware.lm3s.oled
     COMMAND ${QR_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/oled_check.py --qemu ${QR_QEMU_ARM} --elf $<TARGET_FILE:qraster_lm3s>
             --host-qraster ${QR_HOST_QRASTER} --scene ${QR_FIRMWARE_SCENE} --pose ${QR_OLED_POSE}
-            --work ${QR_TEST_DIR}/oled --timeout ${QR_TIMEOUT})
+            --strip-rows ${QR_OLED_STRIP_ROWS} --work ${QR_TEST_DIR}/oled --timeout ${QR_TIMEOUT})
 elseif(QR_BOARD STREQUAL "microbit")
   # --- BBC micro:bit (nRF51822, 16 KB RAM): strips sent as a panel receives them --
   # The stack's measured high-water mark is 6,428 B (report.txt), nearly all
@@ -226,29 +262,7 @@ elseif(QR_BOARD STREQUAL "microbit")
   endif()
   # The strip height: a whole number that divides the frame's rows, with a
   # colour and a depth strip (2 + 2 bytes a pixel) inside the RAM.
-  string(REPLACE "x" ";" wh ${QR_MICROBIT_SIZE})
-  list(GET wh 0 w)
-  list(GET wh 1 h)
-  if(NOT QR_STRIP_ROWS MATCHES "^[0-9]+$" OR QR_STRIP_ROWS EQUAL 0 OR QR_STRIP_ROWS GREATER h)
-    message(FATAL_ERROR " QR_STRIP_ROWS=${QR_STRIP_ROWS}: expected a whole number of rows in 1..${h}")
-  endif()
-  math(EXPR rest "${h} % ${QR_STRIP_ROWS}")
-  if(NOT rest EQUAL 0)
-    set(divisors "")
-    foreach(d RANGE 1 ${h})
-      math(EXPR r "${h} % ${d}")
-      if(r EQUAL 0)
-        list(APPEND divisors ${d})
-      endif()
-    endforeach()
-    string(REPLACE ";" " " divisors "${divisors}")
-    message(FATAL_ERROR " QR_STRIP_ROWS=${QR_STRIP_ROWS}: does not divide the ${h} rows of the ${QR_MICROBIT_SIZE} frame (it divides by ${divisors})")
-  endif()
-  math(EXPR strip_bytes "${w} * ${QR_STRIP_ROWS} * 4")
-  if(strip_bytes GREATER QR_MICROBIT_RAM)
-    math(EXPR over "${strip_bytes} - ${QR_MICROBIT_RAM}")
-    message(FATAL_ERROR " QR_STRIP_ROWS=${QR_STRIP_ROWS}: a colour and a depth strip of ${w}x${QR_STRIP_ROWS} take ${strip_bytes} B, ${over} B more than the micro:bit's ${QR_MICROBIT_RAM} B of RAM")
-  endif()
+  qr_check_strip_rows(QR_STRIP_ROWS ${QR_MICROBIT_SIZE} ${QR_MICROBIT_RAM} "micro:bit's" "a colour and a depth strip" 4)
   if(NOT QR_MICROBIT_STACK_BYTES MATCHES "^[0-9]+$" OR QR_MICROBIT_STACK_BYTES LESS 512)
     message(FATAL_ERROR " QR_MICROBIT_STACK_BYTES=${QR_MICROBIT_STACK_BYTES}: expected a whole number of bytes, at least 512")
   endif()

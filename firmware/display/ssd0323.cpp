@@ -67,15 +67,17 @@ bool Ssd0323::clear() {
     return true;
 }
 
-bool Ssd0323::draw_gray4(const uint8_t* pixels, int stride, int x, int y, int width, int height) {
-    if (x < 0 || y < 0 || width < 2 || height < 1 || (x | width) & 1 || x + width > kWidth || y + height > kHeight ||
-        stride < width)
+bool Ssd0323::set_window(int x, int y, int width, int height) {
+    if (x < 0 || y < 0 || width < 2 || height < 1 || (x | width) & 1 || x + width > kWidth || y + height > kHeight)
         return false;
     // A window of RAM columns x/2 .. (x+width)/2-1 and rows y .. y+height-1,
     // filled row by row (horizontal increment, set by the init sequence).
-    if (!command(kSetColumnAddress, static_cast<uint8_t>(x / 2), static_cast<uint8_t>((x + width) / 2 - 1)) ||
-        !command(kSetRowAddress, static_cast<uint8_t>(y), static_cast<uint8_t>(y + height - 1)))
-        return false;
+    return command(kSetColumnAddress, static_cast<uint8_t>(x / 2), static_cast<uint8_t>((x + width) / 2 - 1)) &&
+           command(kSetRowAddress, static_cast<uint8_t>(y), static_cast<uint8_t>(y + height - 1));
+}
+
+bool Ssd0323::draw_gray4(const uint8_t* pixels, int stride, int x, int y, int width, int height) {
+    if (stride < width || !set_window(x, y, width, height)) return false;
     uint8_t line[kWidth / 2];
     for (int r = 0; r < height; ++r) {
         const uint8_t* p = pixels + r * stride;

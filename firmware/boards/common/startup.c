@@ -38,19 +38,20 @@ uint32_t qr_stack_used(void) {
 }
 
 // Faults (and any unexpected exception) end in the board's fault hook.
-static void Default_Handler(void) {
+void qr_default_handler(void) {
     qr_board_fault();
     for (;;) __asm volatile("wfi");
 }
 
-// The 16 system vectors. No device interrupt is enabled by any board, so the
-// table stops there.
+// The 16 system vectors. A board that enables device interrupts puts their
+// vectors in section .vectors.device as qr_device_vectors (sections.ld places
+// them right after these; lm3s6965evb: SSI0); the others stop here.
 __attribute__((section(".vectors"), used)) void (*const qr_vectors[16])(void) = {
-    (void (*)(void))__stack_top,                  // initial SP
-    Reset_Handler,   Default_Handler,             // reset, NMI
-    Default_Handler, Default_Handler,             // HardFault, MemManage
-    Default_Handler, Default_Handler,             // BusFault, UsageFault
-    0, 0, 0, 0,                                   // reserved
-    Default_Handler, Default_Handler, 0,          // SVCall, DebugMonitor, reserved
-    Default_Handler, Default_Handler,             // PendSV, SysTick
+    (void (*)(void))__stack_top,                   // initial SP
+    Reset_Handler,      qr_default_handler,        // reset, NMI
+    qr_default_handler, qr_default_handler,        // HardFault, MemManage
+    qr_default_handler, qr_default_handler,        // BusFault, UsageFault
+    0, 0, 0, 0,                                    // reserved
+    qr_default_handler, qr_default_handler, 0,     // SVCall, DebugMonitor, reserved
+    qr_default_handler, qr_default_handler,        // PendSV, SysTick
 };

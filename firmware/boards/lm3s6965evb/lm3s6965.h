@@ -23,9 +23,16 @@ inline volatile uint32_t& gpio_data(uint32_t port, uint32_t pins) { return reg(p
 
 // SSI0 (an ARM PL022).
 constexpr uint32_t kSsi0 = 0x40008000;
-constexpr uint32_t kSsiCr0 = 0x00, kSsiCr1 = 0x04, kSsiDr = 0x08, kSsiSr = 0x0C, kSsiCpsr = 0x10;
-constexpr uint32_t kSsiSrTnf = 1u << 1, kSsiSrRne = 1u << 2, kSsiSrBsy = 1u << 4;
+constexpr uint32_t kSsiCr0 = 0x00, kSsiCr1 = 0x04, kSsiDr = 0x08, kSsiSr = 0x0C, kSsiCpsr = 0x10, kSsiIm = 0x14;
+constexpr uint32_t kSsiSrTfe = 1u << 0, kSsiSrTnf = 1u << 1, kSsiSrRne = 1u << 2, kSsiSrBsy = 1u << 4;
 constexpr uint32_t kSsiCr1Sse = 1u << 1;
+constexpr uint32_t kSsiImTxim = 1u << 3;  // SSIIM.TXIM: interrupt while the TX FIFO is half empty or less
+constexpr uint32_t kSsiFifoDepth = 8;
+
+// Interrupts (data sheet, "Interrupts" table): SSI0 is IRQ 7, vector 23.
+constexpr uint32_t kIrqSsi0 = 7;
+constexpr uint32_t kIrqCount = 8;  // the device vectors the board provides: IRQ 0..7
+constexpr uint32_t kNvicIser0 = 0xE000E100, kNvicIcer0 = 0xE000E180;
 
 // UART0 (an ARM PL011).
 constexpr uint32_t kUart0 = 0x4000C000;

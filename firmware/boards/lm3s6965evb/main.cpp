@@ -1,6 +1,14 @@
 // EK-LM3S6965 (QEMU lm3s6965evb): render the scene in phong mode at 128x64
-// into a GRAY4 framebuffer (16 grey levels), send it to the OSRAM OLED through
-// the SSD0323 driver over SSI0, report on UART0, then idle.
+// GRAY4 (16 grey levels) in strips of QR_OLED_STRIP_ROWS rows and show it on
+// the OSRAM OLED (SSD0323 driver over SSI0), report on UART0, then idle.
+//
+// Two colour strips and one depth strip: while the SSI0 interrupt sends strip
+// n from one colour strip (pl022_transport.h), the core renders strip n+1
+// into the other. Per strip: begin_frame once, then clear + render_rows; then
+// wait until the previous strip's last byte is in the FIFO, the strip's
+// window (polled commands, D/C low once the SSI is idle) and its pixels
+// handed to the interrupt (D/C high once idle). The vertex records are a
+// direct-mapped cache of qr_scene::kCacheSlots (QR_OLED_CACHE_SLOTS).
 #include "board.h"
 #include "lm3s6965.h"
 #include "pl022_transport.h"
@@ -11,18 +19,22 @@
 #include "text.h"
 #include "uart.h"
 
+extern "C" uint32_t __data_start[], __data_end[], __bss_start[], __bss_end[];
+
 namespace {
 
 constexpr int kW = qr_scene::kWidth, kH = qr_scene::kHeight;
+constexpr int kStripRows = QR_OLED_STRIP_ROWS;
+constexpr int kStrips = kH / kStripRows;
+constexpr uint32_t kRam = 64 * 1024;                 // the LM3S6965's SRAM
+constexpr uint32_t kFrameBytes = kW * kH / 2;        // two pixels a byte on the panel
 static_assert(kW == qr::display::Ssd0323::kWidth && kH == qr::display::Ssd0323::kHeight, "render at the panel size");
 static_assert(sizeof(qr::pixel_t) == 1, "the OLED firmware renders GRAY4");
+static_assert(kStripRows >= 1 && kH % kStripRows == 0, "QR_OLED_STRIP_ROWS must divide the 64 rows (CMake checks it)");
 
-// 64 KB of RAM: 8 KB colour + 16 KB depth + the vertex cache (direct-mapped,
-// fewer entries than vertices; the core gives identical output) + stack.
-static_assert(QR_OLED_CACHE_BYTES % 4 == 0 && QR_OLED_CACHE_BYTES >= 64, "QR_OLED_CACHE_BYTES: a multiple of 4, at least 64");
-qr::pixel_t g_color[kW * kH];
-qr::depth_t g_depth[kW * kH];
-alignas(8) uint32_t g_work[QR_OLED_CACHE_BYTES / 4];
+qr::pixel_t g_strip_color[2][kW * kStripRows];  // one renders while the interrupt sends the other
+qr::depth_t g_strip_depth[kW * kStripRows];
+alignas(8) uint32_t g_work[qr_scene::kCacheWorkspaceBytes / 4];
 Pl022Transport g_ssi;
 
 // The crystal (8 MHz) instead of the internal oscillator, PLL bypassed: a
@@ -36,6 +48,43 @@ void clock_init() {
     reg(kRcc) = (reg(kRcc) & ~(kRccXtalMask | kRccOscSrcMask)) | kRccXtal8MHz;  // OSCSRC = main
 }
 
+struct FrameResult {
+    uint32_t render_ticks = 0;  // the core's calls (begin_frame, clear_target, render_rows)
+    uint32_t frame_ticks = 0;   // begin_frame to the last byte out: rendering, windows, the interrupt
+    qr::RenderStats stats{};
+    bool drawn = false, sent = false;
+};
+
+FrameResult render_and_send(const qr::SceneGraph& graph, qr::display::Ssd0323& panel) {
+    FrameResult f;
+    qr::Workspace work{g_work, qr::workspace_cache_bytes(qr_scene::kScene, qr_scene::kCacheSlots, qr::Shading::phong)};
+    const uint32_t start = qr_ticks_now();
+    uint32_t t0 = start;
+    f.drawn = qr::begin_frame(qr_scene::kScene, graph, qr::Shading::phong, kW, kH, work);
+    f.render_ticks += qr_ticks_since(t0);
+    f.sent = f.drawn;
+    for (int s = 0; f.drawn && f.sent && s < kStrips; ++s) {
+        qr::pixel_t* color = g_strip_color[s & 1];  // not the one the interrupt may still be sending
+        const int row0 = s * kStripRows;
+        qr::Target strip{kW, kH, color, g_strip_depth, row0, kStripRows};
+        qr::RenderStats st{};
+        t0 = qr_ticks_now();
+        qr::clear_target(strip, qr::pixel_t{});
+        f.drawn = qr::render_rows(qr_scene::kScene, strip, work, &st);
+        f.render_ticks += qr_ticks_since(t0);
+        qr::RenderStats& a = f.stats;
+        a.shaded += st.shaded, a.fragments += st.fragments, a.triangles = st.triangles;
+        a.rasterized += st.rasterized, a.culled += st.culled, a.clipped += st.clipped, a.skipped += st.skipped;
+        // The window waits for strip s-1 to be out; then strip s goes to the interrupt.
+        f.sent = f.drawn && panel.set_window(0, row0, kW, kStripRows) && g_ssi.send_gray4(color, kW * kStripRows);
+    }
+    g_ssi.wait_strip();
+    f.frame_ticks = qr_ticks_since(start);
+    return f;
+}
+
+uint32_t bytes_between(const uint32_t* a, const uint32_t* b) { return static_cast<uint32_t>(b - a) * 4; }
+
 }  // namespace
 
 extern "C" void qr_board_fault(void) { uart_puts("qraster-lm3s: fault\n"); }
@@ -45,38 +94,55 @@ int main() {
     uart_init();
     qr_ticks_start();
     const QrCalibration cal = qr_calibrate();
+    const auto in = [&](uint32_t tk) { return qr_ticks_to_instructions(&cal, tk); };
+    // The generator's workspace size (computed on the host, whose frame state
+    // holds 8-byte pointers) must cover what this build's core needs.
+    const uint32_t need = qr::workspace_cache_bytes(qr_scene::kScene, qr_scene::kCacheSlots, qr::Shading::phong);
+    const bool work_ok = need <= sizeof g_work;
+
+    g_ssi.init();
+    qr::display::Ssd0323 panel(g_ssi);
+    const bool up = work_ok && panel.init();
 
     qr::SceneGraph graph;
     qr::init_scene_graph(qr_scene::kScene, &graph);
     graph.frame[qr_scene::kPosedFrame].to_parent = qr_scene::kMeshPoses[0];
-    qr::Target target{kW, kH, g_color, g_depth, 0, 0};
-    qr::clear_target(target, qr::pixel_t{});
-    qr::Workspace work{g_work, QR_OLED_CACHE_BYTES};
-    qr::RenderStats stats{};
     qr_profile_reset();
-    const uint32_t t0 = qr_ticks_now();
-    const bool drawn = qr::render(qr_scene::kScene, graph, qr::Shading::phong, target, work, &stats);
-    const uint32_t ticks = qr_ticks_since(t0);
+    const uint32_t polled0 = g_ssi.polled_data_bytes();
+    FrameResult f;
+    if (up) f = render_and_send(graph, panel);
+    const uint32_t polled = g_ssi.polled_data_bytes() - polled0;
 
     Text t;
     t << "qraster-lm3s: phong " << kW << "x" << kH << " rotate=" << qr_scene::kPoseNames[0]
-      << (drawn ? "" : " RENDER FAILED") << " instructions=" << qr_ticks_to_instructions(&cal, ticks)
-      << " (instructions/tick ";
+      << (f.drawn ? "" : " RENDER FAILED") << " strips=" << kStrips << " strip_rows=" << kStripRows
+      << " instructions=" << in(f.render_ticks) << " (instructions/tick ";
     t.milli(cal.milli_instructions_per_tick);
-    const auto in = [&](uint32_t tk) { return qr_ticks_to_instructions(&cal, tk); };
     t << ") vertex=" << in(qr_profile.ticks[qr::kStageVertex]) << " setup=" << in(qr_profile.ticks[qr::kStageSetup])
-      << " pixel=" << in(qr_profile.ticks[qr::kStagePixel]) << " shaded=" << stats.shaded << " workspace=" << QR_OLED_CACHE_BYTES
-      << " B for " << qr_scene::kVertexCount << " vertices\n";
+      << " pixel=" << in(qr_profile.ticks[qr::kStagePixel]) << " shaded=" << f.stats.shaded
+      << " rasterized=" << f.stats.rasterized << " cache_slots=" << qr_scene::kCacheSlots << " workspace=" << need
+      << " of " << static_cast<uint32_t>(sizeof g_work) << (work_ok ? "" : " TOO SMALL") << " B for "
+      << qr_scene::kVertexCount << " vertices\n";
     uart_puts(t.c_str());
 
-    g_ssi.init();
-    qr::display::Ssd0323 panel(g_ssi);
-    const bool shown = panel.init() && panel.draw_gray4(g_color, kW, 0, 0, kW, kH);
+    // What went out: every data byte of the frame from the interrupt, none polled.
+    const uint32_t irq_bytes = g_ssi.interrupt_bytes(), irq_strips = g_ssi.interrupt_strips();
+    const bool fed = irq_bytes == kFrameBytes && irq_strips == static_cast<uint32_t>(kStrips) && polled == 0;
     t.clear();
-    const bool stack_ok = qr_stack_used() < qr_stack_size();
-    t << "qraster-lm3s: stack_used=" << qr_stack_used() << " of " << qr_stack_size() << (stack_ok ? "\n" : " OVERFLOW\n");
+    t << "qraster-lm3s: oled: interrupt_bytes=" << irq_bytes << " of " << kFrameBytes << " interrupt_strips=" << irq_strips
+      << " of " << kStrips << " interrupts=" << g_ssi.interrupt_entries() << " polled_data_bytes=" << polled
+      << " frame_instructions=" << in(f.frame_ticks) << (fed ? "\n" : " NOT INTERRUPT-FED\n");
+    uart_puts(t.c_str());
+
+    // RAM: what the image holds (data, bss) and the stack this run used.
+    const uint32_t data = bytes_between(__data_start, __data_end), bss = bytes_between(__bss_start, __bss_end);
+    const uint32_t stack = qr_stack_used(), total = data + bss + stack;
+    const bool stack_ok = stack < qr_stack_size();
+    t.clear();
+    t << "qraster-lm3s: ram data=" << data << " bss=" << bss << " stack_used=" << stack << " of " << qr_stack_size()
+      << (stack_ok ? "" : " OVERFLOW") << " total=" << total << " of " << kRam << "\n";
     uart_puts(t.c_str());
     // The test harness waits for this line before taking the screendump.
-    uart_puts(shown && drawn && stack_ok ? "qraster-lm3s: oled: frame sent\n" : "qraster-lm3s: oled: FAILED\n");
+    uart_puts(up && f.drawn && f.sent && fed && stack_ok ? "qraster-lm3s: oled: frame sent\n" : "qraster-lm3s: oled: FAILED\n");
     for (;;) __asm volatile("wfi");
 }

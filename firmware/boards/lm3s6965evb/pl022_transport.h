@@ -7,6 +7,13 @@
 //   (hw/arm/stellaris.c): PD0 also drives the OLED's chip select, as an
 //   active-high line, so the same PD0 = 1 is what selects the OLED there.
 // The panel has no reset line or backlight under software control.
+//
+// Two ways to send. write() (the Transport: commands, the panel's init) is
+// polled. send_gray4() hands a strip of GRAY4 pixels to the SSI0 interrupt
+// and returns at once: the interrupt (SSIIM.TXIM: the TX FIFO half empty or
+// less) packs two pixels a byte into the FIFO while the core renders the
+// next strip. The D/C line changes only with the SSI idle (BSY clear, both
+// FIFOs drained): write() first waits for a strip still being sent.
 #pragma once
 #include <stdint.h>
 
@@ -14,9 +21,29 @@
 
 class Pl022Transport final : public qr::display::Transport {
 public:
-    void init();  // clocks, pins, SSI0 as SPI master, mode 2 (CPOL 1, CPHA 0), 8 bits, 4 MHz
+    void init();  // clocks, pins, SSI0 as SPI master, mode 2 (CPOL 1, CPHA 0), 8 bits, 4 MHz; its IRQ enabled
     bool write(bool data, const uint8_t* bytes, uint32_t count) override;
     bool reset(bool asserted) override;
     bool backlight(bool on) override;
     void delay_ms(uint32_t ms) override;
+
+    // Starts sending `count` GRAY4 pixels (levels 0..15 one a byte, levels
+    // above 15 clamped; count even) as data bytes, two pixels a byte with the
+    // left one in the high nibble, from the SSI0 interrupt. The pixels must
+    // stay unchanged until strip_busy() is false. False, sending nothing, if
+    // a strip is still being sent or count is zero or odd.
+    bool send_gray4(const uint8_t* pixels, uint32_t count);
+    bool strip_busy() const;
+    // Sleeps (WFI) until the interrupt has put the strip's last byte into the FIFO.
+    void wait_strip();
+
+    // What has gone out so far: data bytes the interrupt wrote, the strips it
+    // finished and its entries; data bytes write() sent (polled).
+    uint32_t interrupt_bytes() const;
+    uint32_t interrupt_strips() const;
+    uint32_t interrupt_entries() const;
+    uint32_t polled_data_bytes() const { return polled_data_; }
+
+private:
+    uint32_t polled_data_ = 0;
 };

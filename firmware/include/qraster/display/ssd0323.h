@@ -36,6 +36,9 @@ public:
     // per row, levels above 15 are clamped) at (x, y) of the panel. x and width
     // must be even (two pixels per byte); the rectangle must lie on the panel.
     bool draw_gray4(const uint8_t* pixels, int stride, int x, int y, int width, int height);
+    // Only the window of draw_gray4 (same rules): the next width x height / 2
+    // data bytes, sent by the caller (e.g. from an interrupt), fill it row by row.
+    bool set_window(int x, int y, int width, int height);
 
 private:
     bool command(uint8_t c, uint8_t p0, uint8_t p1);
