@@ -57,5 +57,10 @@ target_compile_options(qraster_sweep_point PRIVATE -Wall -Wextra)
 # ram_table: RAM per frame, whole frame against strips, per mode and panel size (docs/firmware.md).
 add_executable(ram_table ram_table.cpp)
 target_link_libraries(ram_table PRIVATE qraster_host)
-target_compile_definitions(ram_table PRIVATE QR_DEFAULT_SCENE="${PROJECT_SOURCE_DIR}/assets/bunny.gltf")
+# The boards' strip heights and caches, the same numbers their presets use.
+include(${PROJECT_SOURCE_DIR}/firmware/boards/cmake/board_defaults.cmake)
+target_compile_definitions(ram_table PRIVATE QR_DEFAULT_SCENE="${PROJECT_SOURCE_DIR}/assets/bunny.gltf"
+  QR_DEFAULT_STRIP_ROWS=${QR_DEFAULT_STRIP_ROWS} QR_DEFAULT_MICROBIT_CACHE_SLOTS=${QR_DEFAULT_MICROBIT_CACHE_SLOTS}
+  QR_DEFAULT_OLED_STRIP_ROWS=${QR_DEFAULT_OLED_STRIP_ROWS} QR_DEFAULT_OLED_CACHE_SLOTS=${QR_DEFAULT_OLED_CACHE_SLOTS}
+  QR_DEFAULT_PICO_STRIP_ROWS=${QR_DEFAULT_PICO_STRIP_ROWS})
 target_compile_options(ram_table PRIVATE -Wall -Wextra)

@@ -1,14 +1,25 @@
 // ram_table: the RAM a frame needs on the device, whole frame against strips,
-// per mode and panel size (docs/firmware.md's RAM table). From the core's own
-// workspace sizes for the scene (pipeline.h), so it follows the core.
+// per mode and panel size, and what each board's firmware allocates
+// (docs/firmware.md's RAM tables). From the core's own workspace sizes for
+// the scene (pipeline.h), so it follows the core.
+//   pixel bytes: the framebuffer format of the panel's board: 128x64 is the
+//                SSD0323 OLED (lm3s6965evb), GRAY4, one byte a pixel in the
+//                strips (the panel gets two a byte); 240x240 and 320x240 RGB565.
 //   whole frame: colour and depth for every pixel + a vertex record per vertex
-//   strips:      two colour strips (one renders while the other is sent) and
-//                one depth strip of ROWS rows + a cache of SLOTS records
+//   strips:      one depth strip of ROWS rows + a cache of SLOTS records, and
+//                one colour strip (the send blocks while nothing renders:
+//                micro:bit) or two (one renders while the other is sent: the
+//                lm3s interrupt, the Pico's DMA)
 // workspace: the frame state (per-cluster rows included) and the vertex
-// records. Not counted: the stack (the firmware prints its high-water mark) and the
-// scene itself, which is in flash. The host's frame state holds 8-byte
-// pointers, so a 32-bit device needs up to 16 B less than printed.
+// records. The boards' table uses their build defaults
+// (firmware/boards/cmake/board_defaults.cmake) and sizes the workspace as
+// the firmware does, for the mode that needs most (scene_to_c). Not counted:
+// the stack (the firmware prints its high-water mark), the scene itself,
+// which is in flash, and the boards' few small variables. The host's frame
+// state holds 8-byte pointers, so a 32-bit device could do with up to 16 B
+// less; the firmware allocates what the host computes.
 // Usage: ram_table [SCENE.gltf] [--rows N] [--slots N]
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -33,6 +44,36 @@ int positive(const char* opt, const char* v) {
     return static_cast<int>(n);
 }
 
+constexpr uint32_t kDepth = sizeof(qr::depth_t);
+const qr::Shading kModes[] = {qr::Shading::diffuse, qr::Shading::gouraud, qr::Shading::phong};
+const char* const kModeNames[] = {"diffuse", "gouraud", "phong"};
+
+struct Panel {
+    int w, h;
+    const char* format;
+    uint32_t pixel;  // bytes a pixel in the board's colour buffer
+};
+const Panel kPanels[] = {{128, 64, "GRAY4", 1}, {240, 240, "RGB565", 2}, {320, 240, "RGB565", 2}};
+
+// What a board allocates: colour buffers of `rows` rows (0: the whole frame),
+// a depth buffer as tall, and a workspace of `slots` records (0: one per
+// vertex) in the mode that needs most (as scene_to_c sizes it).
+struct Board {
+    const char* name;
+    const Panel* panel;
+    int rows;
+    int colour_strips;
+    int slots;
+};
+
+uint32_t board_workspace(const qr::FixedScene& f, const Board& b) {
+    uint32_t most = 0;
+    for (qr::Shading m : kModes)
+        most = std::max(most, b.slots ? qr::workspace_cache_bytes(f, static_cast<uint16_t>(b.slots), m)
+                                      : qr::workspace_bytes(f, m));
+    return most;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -46,27 +87,53 @@ int main(int argc, char** argv) {
             return 2;
         } else scene = argv[i];
     }
+    for (const Panel& p : kPanels)
+        if (rows > p.h) {
+            std::fprintf(stderr, "ram_table: --rows %d: taller than the %dx%d panel\n", rows, p.w, p.h);
+            return 2;
+        }
     try {
         const auto c = convert_scene(load_gltf_scene(scene));
         const qr::FixedScene& f = c->fixed;
-        constexpr uint32_t kPixel = 2, kDepth = sizeof(qr::depth_t);  // RGB565
-        struct Size { int w, h; } sizes[] = {{128, 64}, {240, 240}, {320, 240}};
-        const char* names[] = {"diffuse", "gouraud", "phong"};
-        const qr::Shading modes[] = {qr::Shading::diffuse, qr::Shading::gouraud, qr::Shading::phong};
         unsigned clusters = 0;
         for (uint8_t k = 0; k < f.mesh_count; ++k) clusters += f.meshes[k].cluster_count;
-        std::printf("RAM per frame, bytes (%s: %u vertices, %u triangles, %u clusters; RGB565, %u-byte depth)\n",
-                    scene.c_str(), f.vertex_count, f.triangle_count, clusters, kDepth);
-        std::printf("strips: %d rows, two colour strips and one depth strip, a cache of %d vertex records\n\n", rows, slots);
-        std::printf("| panel | mode | whole frame | of which workspace | strips | of which workspace |\n|---|---|---:|---:|---:|---:|\n");
-        for (const Size& s : sizes)
+        std::printf("RAM per frame, bytes (%s: %u vertices, %u triangles, %u clusters; %u-byte depth)\n", scene.c_str(),
+                    f.vertex_count, f.triangle_count, clusters, kDepth);
+        std::printf("strips: %d rows, one depth strip, a cache of %d vertex records; one colour strip (blocking send) "
+                    "or two (render overlapped with the send)\n\n",
+                    rows, slots);
+        std::printf("| panel | mode | whole frame | of which workspace | strips, 1 colour | strips, 2 colour | of which workspace |\n"
+                    "|---|---|---:|---:|---:|---:|---:|\n");
+        for (const Panel& p : kPanels)
             for (int m = 0; m < 3; ++m) {
-                const uint32_t px = uint32_t(s.w) * s.h, strip = uint32_t(s.w) * rows;
-                const uint32_t whole_work = qr::workspace_bytes(f, modes[m]);
-                const uint32_t strip_work = qr::workspace_cache_bytes(f, static_cast<uint16_t>(slots), modes[m]);
-                std::printf("| %dx%d | %s | %u | %u | %u | %u |\n", s.w, s.h, names[m], px * (kPixel + kDepth) + whole_work,
-                            whole_work, strip * (2 * kPixel + kDepth) + strip_work, strip_work);
+                const uint32_t px = uint32_t(p.w) * p.h, strip = uint32_t(p.w) * rows;
+                const uint32_t whole_work = qr::workspace_bytes(f, kModes[m]);
+                const uint32_t strip_work = qr::workspace_cache_bytes(f, static_cast<uint16_t>(slots), kModes[m]);
+                const uint32_t one = strip * (p.pixel + kDepth) + strip_work;
+                std::printf("| %dx%d %s | %s | %u | %u | %u | %u | %u |\n", p.w, p.h, p.format, kModeNames[m],
+                            px * (p.pixel + kDepth) + whole_work, whole_work, one, one + strip * p.pixel, strip_work);
             }
+
+        // The boards as their presets build them.
+        const Board boards[] = {
+            {"mps2-an385 (qraster_mps2)", &kPanels[1], 0, 1, 0},
+            {"microbit", &kPanels[1], QR_DEFAULT_STRIP_ROWS, 1, QR_DEFAULT_MICROBIT_CACHE_SLOTS},
+            {"lm3s6965evb", &kPanels[0], QR_DEFAULT_OLED_STRIP_ROWS, 2, QR_DEFAULT_OLED_CACHE_SLOTS},
+            {"rp2040-pico", &kPanels[1], QR_DEFAULT_PICO_STRIP_ROWS, 2, 0},
+        };
+        std::printf("\nWhat each board's firmware allocates (its preset's defaults; the workspace for the mode that needs most)\n\n");
+        std::printf("| board | frame | rows | colour | depth | workspace | records | total |\n|---|---|---:|---:|---:|---:|---|---:|\n");
+        for (const Board& b : boards) {
+            const Panel& p = *b.panel;
+            const int r = b.rows ? b.rows : p.h;
+            const uint32_t colour = uint32_t(b.colour_strips) * p.w * r * p.pixel, depth = uint32_t(p.w) * r * kDepth;
+            const uint32_t work = board_workspace(f, b);
+            char records[64];
+            if (b.slots) std::snprintf(records, sizeof records, "cache of %d", b.slots);
+            else std::snprintf(records, sizeof records, "one per vertex (%u)", f.vertex_count);
+            std::printf("| %s | %dx%d %s | %d | %d x %u | %u | %u | %s | %u |\n", b.name, p.w, p.h, p.format, r, b.colour_strips, uint32_t(p.w) * r * p.pixel, depth, work, records,
+                        colour + depth + work);
+        }
         return 0;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "ram_table: %s\n", e.what());

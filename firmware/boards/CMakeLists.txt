@@ -10,25 +10,18 @@
 
 set(QR_BOARD "mps2-an385" CACHE STRING "Board: mps2-an385, lm3s6965evb, microbit or rp2040-pico")
 set_property(CACHE QR_BOARD PROPERTY STRINGS mps2-an385 lm3s6965evb microbit rp2040-pico)
-# 8 rows: two colour strips and a depth strip of 240x240 RGB565 in 11.5 KB.
-set(QR_STRIP_ROWS 8 CACHE STRING "Rows per strip of the strip firmware (qraster_mps2_strips, _tiny, _microbit, qraster_microbit)")
-# The micro:bit's vertex cache (also built for mps2 as qraster_mps2_microbit):
-# with 8-row strips and the 6.4 KB the core's stack needs, 16 records leave
-# 620 B of the 16 KB free (docs/firmware.md).
-set(QR_MICROBIT_CACHE_SLOTS 16 CACHE STRING "Vertex records of the direct-mapped cache of qraster_microbit and qraster_mps2_microbit")
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/board_defaults.cmake)  # the defaults below, with their reasons
+set(QR_STRIP_ROWS ${QR_DEFAULT_STRIP_ROWS} CACHE STRING "Rows per strip of the strip firmware (qraster_mps2_strips, _tiny, _microbit, qraster_microbit)")
+set(QR_MICROBIT_CACHE_SLOTS ${QR_DEFAULT_MICROBIT_CACHE_SLOTS} CACHE STRING "Vertex records of the direct-mapped cache of qraster_microbit and qraster_mps2_microbit")
 set(QR_HOST_BUILD_DIR "${PROJECT_SOURCE_DIR}/build/host" CACHE PATH
     "Host build (preset host) whose tools/scene_to_c and host/qraster the firmware build and tests use")
 set(QR_FIRMWARE_SCENE "${PROJECT_SOURCE_DIR}/assets/bunny.gltf" CACHE FILEPATH "Scene the firmware renders")
 set(QR_FIRMWARE_POSES "0,0,0;0,30,0;0,-45,10" CACHE STRING
     "mps2: poses of the mesh (rotate X,Y,Z degrees), ;-separated; pose 0 is the benchmark's")
 set(QR_OLED_POSE "0,30,0" CACHE STRING "lm3s: pose of the mesh shown on the OLED (rotate X,Y,Z degrees)")
-# lm3s: 8 strips of 8 rows; two colour strips (GRAY4, a byte a pixel) and a
-# depth strip are 4 KB. The cache: see docs/firmware.md ("The OLED").
-set(QR_OLED_STRIP_ROWS 8 CACHE STRING "lm3s: rows per strip (one strip renders while the SSI0 interrupt sends the other)")
-set(QR_OLED_CACHE_SLOTS 128 CACHE STRING "lm3s: vertex records of the direct-mapped cache")
-# 40 rows: 6 strips a frame; two colour strips and a depth strip take 56 KB of
-# the 264 KB next to the 80 KB of vertex records.
-set(QR_PICO_STRIP_ROWS 40 CACHE STRING "pico: rows per strip (each strip renders while DMA sends the previous one)")
+set(QR_OLED_STRIP_ROWS ${QR_DEFAULT_OLED_STRIP_ROWS} CACHE STRING "lm3s: rows per strip (one strip renders while the SSI0 interrupt sends the other)")
+set(QR_OLED_CACHE_SLOTS ${QR_DEFAULT_OLED_CACHE_SLOTS} CACHE STRING "lm3s: vertex records of the direct-mapped cache")
+set(QR_PICO_STRIP_ROWS ${QR_DEFAULT_PICO_STRIP_ROWS} CACHE STRING "pico: rows per strip (each strip renders while DMA sends the previous one)")
 set(QR_PICO_MAX_CYCLES 2000000000 CACHE STRING "pico: the harness's cycle budget for a whole run (16 s at 125 MHz)")
 find_program(QR_QEMU_ARM qemu-system-arm)
 if(NOT QR_QEMU_ARM)
@@ -247,6 +240,11 @@ elseif(QR_BOARD STREQUAL "lm3s6965evb")
     COMMAND ${QR_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/oled_check.py --qemu ${QR_QEMU_ARM} --elf $<TARGET_FILE:qraster_lm3s>
             --host-qraster ${QR_HOST_QRASTER} --scene ${QR_FIRMWARE_SCENE} --pose ${QR_OLED_POSE}
             --strip-rows ${QR_OLED_STRIP_ROWS} --work ${QR_TEST_DIR}/oled --timeout ${QR_TIMEOUT})
+  # (e) A strip height that does not divide the 64 rows: configure error naming it.
+  add_test(NAME firmware.lm3s.strip_rows_rejected
+    COMMAND ${CMAKE_COMMAND} "-DCMD=${CMAKE_COMMAND};-S;${PROJECT_SOURCE_DIR};-B;${QR_TEST_DIR}/bad_oled_rows;--preset;lm3s;-DQR_OLED_STRIP_ROWS=12"
+            "-DEXPECT=QR_OLED_STRIP_ROWS=12: does not divide the 64 rows" -DWORKDIR=${QR_TEST_DIR}/bad_oled_rows
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
 elseif(QR_BOARD STREQUAL "microbit")
   # --- BBC micro:bit (nRF51822, 16 KB RAM): strips sent as a panel receives them --
   # The stack's measured high-water mark is 6,428 B (report.txt), nearly all
