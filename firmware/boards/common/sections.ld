@@ -8,7 +8,7 @@ SECTIONS
     {
         KEEP(*(.vectors))
         /* A board's device interrupt vectors (IRQ 0, 1, ...), if it has any:
-         * they must follow the 16 system vectors (asserted below). */
+         * they must follow the 16 system vectors (lm3s6965evb.ld asserts it). */
         KEEP(*(.vectors.device))
         *(.text .text.*)
         *(.rodata .rodata.*)
@@ -46,9 +46,6 @@ SECTIONS
         __stack_top = .;
     } > RAM
 }
-
-ASSERT(!DEFINED(qr_device_vectors) || qr_device_vectors == qr_vectors + 64,
-       "qraster firmware: qr_device_vectors must follow the 16 system vectors")
 
 /* No heap. */
 ASSERT(!DEFINED(malloc) && !DEFINED(_malloc_r) && !DEFINED(free) && !DEFINED(_free_r) && !DEFINED(_sbrk),

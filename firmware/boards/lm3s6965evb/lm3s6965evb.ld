@@ -6,3 +6,5 @@ MEMORY
 }
 __stack_size = 6K;
 INCLUDE sections.ld
+/* The device vectors (pl022_transport.cpp: IRQ 0..7, SSI0's handler) right after the 16 system vectors. */
+ASSERT(qr_device_vectors == qr_vectors + 64, "lm3s6965evb: qr_device_vectors must follow the 16 system vectors")
