@@ -7,6 +7,9 @@ SECTIONS
     .text :
     {
         KEEP(*(.vectors))
+        /* A board's device interrupt vectors (IRQ 0, 1, ...), if it has any:
+         * they must follow the 16 system vectors (lm3s6965evb.ld asserts it). */
+        KEEP(*(.vectors.device))
         *(.text .text.*)
         *(.rodata .rodata.*)
         . = ALIGN(4);
