@@ -26,6 +26,8 @@ set(QR_OLED_CACHE_BYTES 30720 CACHE STRING "lm3s: bytes of the 64 KB of RAM give
 # 40 rows: 6 strips a frame; two colour strips and a depth strip take 56 KB of
 # the 264 KB next to the 80 KB of vertex records.
 set(QR_PICO_STRIP_ROWS 40 CACHE STRING "pico: rows per strip (each strip renders while DMA sends the previous one)")
+set(QR_PICO_POSES "${QR_FIRMWARE_POSES};0,3,0;0,6,0" CACHE STRING
+  "pico: the poses (the firmware's, then two small turntable steps from pose 0: poses 3 and 4 of its frame list)")
 set(QR_PICO_MAX_CYCLES 2000000000 CACHE STRING "pico: the harness's cycle budget for a whole run (16 s at 125 MHz)")
 find_program(QR_QEMU_ARM qemu-system-arm)
 if(NOT QR_QEMU_ARM)
@@ -308,7 +310,7 @@ elseif(QR_BOARD STREQUAL "rp2040-pico")
   endif()
   set(gen ${CMAKE_CURRENT_BINARY_DIR}/pico_scene/scene_data)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/pico_scene)
-  qr_scene_data(${gen} 240x240 ${QR_FIRMWARE_POSES})
+  qr_scene_data(${gen} 240x240 ${QR_PICO_POSES})
   qr_pipeline_noprof(RGB565)
   set(ld ${CMAKE_CURRENT_SOURCE_DIR}/rp2040-pico/rp2040-pico.ld)
   # boot2 (rp2040-pico/boot2.S), padded to 252 bytes + the boot ROM's CRC-32 by tools/pico/uf2.py.
@@ -322,14 +324,23 @@ elseif(QR_BOARD STREQUAL "rp2040-pico")
     COMMENT "boot2: rp2040-pico/boot2.S + CRC-32 -> boot2_crc.S"
     VERBATIM)
   add_custom_target(qr_pico_boot2 DEPENDS ${boot2_dir}/boot2_crc.S)  # one producer for both ELFs
-  qr_firmware(qraster_pico ${ld} ${boot2_dir}/boot2_crc.S rp2040-pico/main.cpp rp2040-pico/pico_spi.cpp
-    ${PROJECT_SOURCE_DIR}/firmware/display/mipi_dcs.cpp ${PROJECT_SOURCE_DIR}/firmware/display/panels.cpp ${gen}.cpp)
-  target_include_directories(qraster_pico PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/pico_scene rp2040-pico)
-  target_compile_definitions(qraster_pico PRIVATE QR_STRIP_ROWS=${QR_PICO_STRIP_ROWS})
-  target_link_libraries(qraster_pico PRIVATE qraster_pipeline_rgb565_noprof qraster_shaders)
+  # One ELF per update mode (QR_PICO_UPDATE): qraster_pico sends full frames
+  # (and is the UF2), _spans and _rect only what changed since the previous
+  # frame (qraster/display/partial.h), each with the same frame list.
+  set(QR_PICO_ELFS qraster_pico qraster_pico_spans qraster_pico_rect)
+  set(update 0)
+  foreach(t ${QR_PICO_ELFS})
+    qr_firmware(${t} ${ld} ${boot2_dir}/boot2_crc.S rp2040-pico/main.cpp rp2040-pico/pico_spi.cpp
+      ${PROJECT_SOURCE_DIR}/firmware/display/mipi_dcs.cpp ${PROJECT_SOURCE_DIR}/firmware/display/panels.cpp
+      ${PROJECT_SOURCE_DIR}/firmware/display/partial.cpp ${gen}.cpp)
+    target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/pico_scene rp2040-pico)
+    target_compile_definitions(${t} PRIVATE QR_STRIP_ROWS=${QR_PICO_STRIP_ROWS} QR_PICO_UPDATE=${update})
+    target_link_libraries(${t} PRIVATE qraster_pipeline_rgb565_noprof qraster_shaders)
+    add_dependencies(${t} qr_pico_boot2)
+    math(EXPR update "${update} + 1")
+  endforeach()
   # A firmware that faults at once: the harness must name it, the PC and the cycle.
   qr_firmware(qraster_pico_fault ${ld} ${boot2_dir}/boot2_crc.S rp2040-pico/fault.cpp)
-  add_dependencies(qraster_pico qr_pico_boot2)
   add_dependencies(qraster_pico_fault qr_pico_boot2)
   # The image for a real Pico: copy qraster_pico.uf2 onto the RPI-RP2 drive.
   add_custom_command(TARGET qraster_pico POST_BUILD
@@ -340,11 +351,15 @@ elseif(QR_BOARD STREQUAL "rp2040-pico")
   # byte-identical to the host simulator's frame of its mode and pose.
   # (expect_failure.sh makes a zero exit status a failure: the regular expressions alone ignore it.)
   set(pico_run ${PROJECT_SOURCE_DIR}/tools/pico/expect_failure.sh ${QR_NODE} ${PROJECT_SOURCE_DIR}/tools/pico/run.mjs)
-  add_test(NAME firmware.pico.frames
-    COMMAND ${PROJECT_SOURCE_DIR}/tools/pico/check_frames.sh --node ${QR_NODE} --elf $<TARGET_FILE:qraster_pico>
-            --host-qraster ${QR_HOST_QRASTER} --panel-decode ${QR_HOST_BUILD_DIR}/tools/panel_decode
-            --scene ${QR_FIRMWARE_SCENE} --poses "${QR_FIRMWARE_POSES}" --work ${QR_TEST_DIR}/pico
-            --max-cycles ${QR_PICO_MAX_CYCLES})
+  foreach(t ${QR_PICO_ELFS})
+    string(REPLACE "qraster_pico" "firmware.pico.frames" test ${t})
+    string(REPLACE "qraster_pico" "pico" dir ${t})
+    add_test(NAME ${test}
+      COMMAND ${PROJECT_SOURCE_DIR}/tools/pico/check_frames.sh --node ${QR_NODE} --elf $<TARGET_FILE:${t}>
+              --host-qraster ${QR_HOST_QRASTER} --panel-decode ${QR_HOST_BUILD_DIR}/tools/panel_decode
+              --scene ${QR_FIRMWARE_SCENE} --poses "${QR_PICO_POSES}" --work ${QR_TEST_DIR}/${dir}
+              --max-cycles ${QR_PICO_MAX_CYCLES})
+  endforeach()
   add_test(NAME firmware.pico.uf2
     COMMAND ${QR_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/pico/uf2.py check ${CMAKE_CURRENT_BINARY_DIR}/qraster_pico.uf2 --elf $<TARGET_FILE:qraster_pico>)
   # (e) Bad firmware: a fault, and a run that sends no frame within its budget.
@@ -372,5 +387,5 @@ add_test(NAME firmware.symbols_canary_rejected
 get_property(tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${tests} PROPERTIES LABELS firmware TIMEOUT 60)
 if(QR_BOARD STREQUAL "rp2040-pico")
-  set_tests_properties(firmware.pico.frames PROPERTIES TIMEOUT 300)  # ~1.9 G emulated cycles in JavaScript
+  set_tests_properties(firmware.pico.frames firmware.pico.frames_spans firmware.pico.frames_rect PROPERTIES TIMEOUT 300)
 endif()

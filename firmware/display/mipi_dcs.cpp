@@ -128,14 +128,17 @@ bool DcsPanel::write_rect(const uint16_t* fb, uint32_t stride, uint16_t x, uint1
     if (w == 0 || h == 0) return true;
     if (static_cast<uint32_t>(x) + w > width_ || static_cast<uint32_t>(y) + h > height_ || stride < width_) return false;
     if (!set_window(x, y, static_cast<uint16_t>(x + w - 1), static_cast<uint16_t>(y + h - 1))) return false;
-    if (!begin_write()) return false;
+    return begin_write() && write_rows(fb + static_cast<uint32_t>(y) * stride + x, stride, w, h);
+}
+
+bool DcsPanel::write_rows(const uint16_t* first, uint32_t stride, uint16_t w, uint16_t h) {
     // Rows go out back to back through the scratch buffer, so a narrow
     // rectangle still fills whole chunks.
     const uint32_t per_chunk = scratch_bytes_ / 2;
     if (per_chunk == 0) return false;
     uint32_t fill = 0;
     for (uint16_t row = 0; row < h; ++row) {
-        const uint16_t* src = fb + static_cast<uint32_t>(y + row) * stride + x;
+        const uint16_t* src = first + static_cast<uint32_t>(row) * stride;
         for (uint16_t i = 0; i < w; ++i) {
             scratch_[2 * fill] = static_cast<uint8_t>(src[i] >> 8);
             scratch_[2 * fill + 1] = static_cast<uint8_t>(src[i]);

@@ -11,8 +11,12 @@
 # firmware's UART output DIR/uart.txt and DIR/report.txt (a line per frame:
 # "frame N mode=M pose=K rotate=X,Y,Z ... render_cycles= period_cycles= ...").
 # Frame N is rebuilt by `panel_decode DIR/capture.qrcap --frame N --raw` and
-# compared with `qraster render SCENE --mode M --rotate X,Y,Z --raw`. Exit 0
-# only if the harness succeeded, every frame matched and there are 12 frames.
+# compared with `qraster render SCENE --mode M --rotate X,Y,Z --raw`. With
+# partial updates (qraster_pico_spans/_rect) the panel's memory keeps what
+# earlier frames wrote, and panel_decode accumulates every window into it, so
+# frame N is the panel after frame N's windows. Exit 0 only if the harness
+# succeeded, every frame matched and there are as many as the firmware's
+# header line says (frames=N).
 set -euo pipefail
 
 node=node elf="" host="" decode="" scene="" poses="" work="" max_cycles=2000000000
@@ -65,7 +69,9 @@ while read -r _ n rest; do
   fi
   compared=$((compared + 1))
 done < <(grep '^frame ' "$work/report.txt")
-[ "$compared" -eq 12 ] || { printf '%s frames in the report, expected 12 (3 modes x poses 0, 0, 1, 2)\n' "$compared"; failed=$((failed + 1)); }
+expected="$(sed -n 's/^qraster-pico .* frames=\([0-9]*\) .*/\1/p' "$work/report.txt" | head -1)"
+[ -n "$expected" ] || { printf 'no frames=N in the firmware header line of %s\n' "$work/report.txt"; expected=-1; failed=$((failed + 1)); }
+[ "$compared" -eq "$expected" ] || { printf '%s frames in the report, the firmware sent %s\n' "$compared" "$expected"; failed=$((failed + 1)); }
 # The whole capture must decode without protocol errors too.
 "$decode" "$work/capture.qrcap" --png "$work/panel/last.png" || { printf 'panel_decode found protocol errors\n'; failed=$((failed + 1)); }
 [ "$failed" -eq 0 ] || die "$failed problem(s); $compared frames compared (files in $work)"

@@ -26,10 +26,13 @@
 //    tools/panel_decode rebuilds the frames.
 // Timing pins: GP26 high while the core renders, GP28 toggles at a frame's
 // start; the report gives per frame the render cycles, the period (start to
-// next start) and the SPI's busy cycles in it.
+// next start), the SPI's busy cycles in it and the bytes the panel received
+// for it (since the previous frame's end; frame 0's include the panel's
+// initialisation).
 //
 // Bad firmware: a fault (an instruction rp2040js does not know, e.g. UDF; a
-// bus error; BKPT; an exception entry, none being enabled), a lockup (a branch
+// bus error; BKPT; an exception entry other than DMA_IRQ_0, the one the
+// firmware enables), a lockup (a branch
 // to itself, WFI with nothing to wake it) or no frame / no end within
 // --max-cycles ends the run with one line "ELF: <what> at PC 0x... after N
 // cycles" and exit status 1; no capture is written then.
@@ -236,6 +239,7 @@ const frames = [];  // {start, sent, render, bus}
 let renderSince = 0;
 let busCycles = 0;  // SPI busy cycles so far
 let framesSent = 0;
+let bytesAtSent = 0;  // bytes to the panel when the last frame was marked sent
 const onPin = () => {
   const now = cycleNow();
   for (const [name, p] of Object.entries(PIN)) {
@@ -268,9 +272,10 @@ const onPin = () => {
     const b = Buffer.alloc(4);
     b.writeUInt32LE(framesSent);
     records.push(['F', b]);
-    if (framesSent < frames.length) frames[framesSent].sent = now;
+    if (framesSent < frames.length) (frames[framesSent].sent = now), (frames[framesSent].bytes = sentBytes - bytesAtSent);
     else error(`GP27 marked frame ${framesSent} sent before GP28 started it`);
     ++framesSent;
+    bytesAtSent = sentBytes;
     sentLevel = sent;
   }
 };
@@ -345,7 +350,7 @@ try {
       if (core.PC === pcNow && !clock.nextAlarm) {
         if (++selfLoops > 1000) stop('lockup: a branch to itself with nothing that could end it');
       } else selfLoops = 0;
-      if (core.IPSR !== 0) noted(`fault: exception ${core.IPSR} entered (the firmware enables none)`);
+      if (core.IPSR !== 0 && core.IPSR !== 16 + 11) noted(`fault: exception ${core.IPSR} entered (the firmware enables only DMA_IRQ_0, exception 27)`);
       if (fault) break;
     }
     if (cycleNow() > opt.maxCycles) {
@@ -392,7 +397,7 @@ for (let i = 0; i < frames.length; ++i) {
   const busEnd = i + 1 < frames.length ? frames[i + 1].busStart : busCycles;
   const period = end - f.start, bus = busEnd - f.busStart;
   out.push(`frame ${i} ${uartFrames.get(i) ?? 'NO UART LINE'} render_cycles=${f.render} period_cycles=${period} ` +
-           `bus_cycles=${bus} sent_cycle=${f.sent} fps=${(mcu.clkSys / period).toFixed(2)} bus_util=${((100 * bus) / period).toFixed(1)}`);
+           `bus_cycles=${bus} sent_cycle=${f.sent} sent_bytes=${f.bytes ?? -1} fps=${(mcu.clkSys / period).toFixed(2)} bus_util=${((100 * bus) / period).toFixed(1)}`);
 }
 const report = out.join('\n') + '\n';
 process.stdout.write(report);

@@ -3,11 +3,22 @@
 // through PLL_SYS, the panel initialised by the ST7789 row of
 // firmware/display, then every mode rendered in strips of QR_STRIP_ROWS rows
 // and sent by DMA while the next strip renders (pico_spi.h). The frames:
-// for each mode (diffuse, gouraud, phong) the poses 0, 0, 1, 2 (the second
-// pose-0 frame follows a frame still on the wire: the steady-state figure).
+// for each mode (diffuse, gouraud, phong) the poses 0, 0, 3, 4, 1, 2 (the
+// second pose-0 frame follows a frame still on the wire: the steady-state
+// figure; 3 and 4 are small turntable steps from pose 0, 1 and 2 large turns).
+//
+// Updates (QR_PICO_UPDATE, one ELF each: 0 full, 1 spans, 2 rect;
+// qraster/display/partial.h): full sends every strip; spans and rect keep
+// the previous frame (kW x kH RGB565) and send, per strip, only what differs
+// from that frame's rows (send_band, the rule send_frame applies to a whole
+// frame). Either way a strip's windows and pixels go into a queue that the
+// DMA channel's completion interrupt sends from (window commands with D/C low
+// once the SPI is idle, then the pixels by DMA), so the next strip renders
+// while the previous one's windows go out.
 //
 // Timing pins, for a logic analyser (the harness tools/pico/run.mjs reads them):
-//   GP26 high while the core renders (begin_frame, clear + render_rows)
+//   GP26 high while the core renders (begin_frame, clear + render_rows, and
+//        for partial updates the strip's comparison with the previous frame)
 //   GP27 toggles when every byte of a frame has left the SPI
 //   GP28 toggles when a frame starts (before begin_frame)
 // After the last frame a line per frame and a summary go out on UART0 (GP0,
@@ -16,10 +27,17 @@
 #include "pico_spi.h"
 #include "qraster/display/mipi_dcs.h"
 #include "qraster/display/panels.h"
+#include "qraster/display/partial.h"
 #include "qraster/pipeline.h"
 #include "rp2040.h"
 #include "scene_data.h"
 #include "text.h"
+
+#include <string.h>
+
+#ifndef QR_PICO_UPDATE
+#define QR_PICO_UPDATE 0
+#endif
 
 using namespace rp2040;
 
@@ -32,25 +50,35 @@ static_assert(kStripRows >= 1 && kStripRows <= kH, "QR_STRIP_ROWS: 1 to the fram
 constexpr int kPinUartTx = 0, kPinRender = 26, kPinFrameSent = 27, kPinFrameStart = 28;
 
 // Two colour strips (one renders while DMA sends the other), one depth
-// strip, a vertex record per vertex. No heap.
+// strip, a vertex record per vertex, and for partial updates the previous
+// frame. No heap.
+using qr::display::UpdateMode;
+static_assert(QR_PICO_UPDATE >= 0 && QR_PICO_UPDATE <= 2, "QR_PICO_UPDATE: 0 full, 1 spans, 2 rect");
+constexpr UpdateMode kUpdate = QR_PICO_UPDATE == 1 ? UpdateMode::spans : QR_PICO_UPDATE == 2 ? UpdateMode::rect : UpdateMode::full;
+constexpr bool kPartial = kUpdate != UpdateMode::full;
+const char* const kUpdateName = QR_PICO_UPDATE == 1 ? "spans" : QR_PICO_UPDATE == 2 ? "rect" : "full";
 qr::pixel_t g_strip_color[2][kW * kStripRows];
 qr::depth_t g_strip_depth[kW * kStripRows];
+qr::pixel_t g_prev[kPartial ? kW * kH : 1];  // what the panel shows once the queue is sent
+bool g_prev_valid = false;
 constexpr uint32_t kWorkBytes = qr_scene::kWorkspaceBytes;
 alignas(8) uint32_t g_work[kWorkBytes / 4];
 uint8_t g_scratch[32];  // the DCS driver's big-endian buffer (commands only: pixels go by DMA)
 pico::Spi1Transport g_spi;
+qr::display::DcsPanel* g_panel = nullptr;
 
 const char* const kModeNames[] = {"diffuse", "gouraud", "phong"};
 const qr::Shading kModes[] = {qr::Shading::diffuse, qr::Shading::gouraud, qr::Shading::phong};
-constexpr int kFramePoses[] = {0, 0, 1, 2};
+constexpr int kFramePoses[] = {0, 0, 3, 4, 1, 2};
 constexpr int kFramesPerMode = sizeof kFramePoses / sizeof kFramePoses[0];
 constexpr int kFrames = 3 * kFramesPerMode;
-static_assert(qr_scene::kPoseCount >= 3, "the frame list uses poses 0, 1 and 2");
+static_assert(qr_scene::kPoseCount >= 5, "the frame list uses poses 0 to 4 (QR_PICO_POSES)");
 
 struct FrameLog {
     uint8_t mode, pose;
     bool drawn;
     qr::RenderStats stats;
+    qr::display::UpdateResult update;  // summed over the strips
 };
 FrameLog g_log[kFrames];
 
@@ -125,36 +153,158 @@ void uart_line(Text& t) {
     t.clear();
 }
 
+// --- The send queue ---------------------------------------------------------
+// Written by the core (push), read by pump(), which runs in the DMA
+// interrupt or, with interrupts masked, from push() when nothing is in
+// flight. An entry is a window (CASET/RASET + RAMWR, D/C low: the transport
+// waits for the idle SPI), pixels (one DMA transfer; pump returns until its
+// completion interrupt), the end of a strip (its colour buffer is free
+// again) or the end of a frame (once the SPI is idle: GP27, the backlight
+// after the first frame).
+enum OpKind : uint8_t { kOpWindow, kOpPixels, kOpStripDone, kOpFrameDone };
+struct Op {
+    OpKind kind;
+    uint16_t x0, y0, x1, y1;
+    const uint16_t* px;
+    uint32_t n;
+};
+constexpr uint32_t kQueueLen = 256;  // a power of two; a full queue makes push() wait
+static_assert((kQueueLen & (kQueueLen - 1)) == 0, "kQueueLen: a power of two");
+Op g_ops[kQueueLen];
+volatile uint32_t g_head = 0, g_tail = 0;  // entries pushed, entries taken
+volatile bool g_busy = false;              // a DMA transfer of the queue is in flight
+volatile uint32_t g_strips_done = 0;       // strips whose pixels the DMA has read
+volatile bool g_bus_ok = true;
+uint32_t g_strips_queued = 0;
+
+void pump() {
+    while (g_tail != g_head) {
+        const Op& o = g_ops[g_tail & (kQueueLen - 1)];
+        g_tail = g_tail + 1;
+        switch (o.kind) {
+            case kOpWindow:
+                if (!g_panel->set_window(o.x0, o.y0, o.x1, o.y1) || !g_panel->begin_write()) g_bus_ok = false;
+                break;
+            case kOpPixels:
+                g_spi.start_pixels(o.px, o.n);
+                g_busy = true;
+                return;
+            case kOpStripDone:
+                g_strips_done = g_strips_done + 1;
+                break;
+            case kOpFrameDone:
+                g_spi.wait_idle();
+                sio_toggle(kPinFrameSent);             // the frame is on the panel
+                if (o.n == 0) g_spi.backlight(true);  // the first frame filled the glass
+                break;
+        }
+    }
+    g_busy = false;
+}
+
+extern "C" void qr_pico_dma_irq0(void) {
+    reg(kDma + kDmaInts0) = 1u;
+    pump();
+}
+
+void push(const Op& o) {
+    while (g_head - g_tail >= kQueueLen) {  // the interrupt takes entries
+    }
+    g_ops[g_head & (kQueueLen - 1)] = o;
+    __asm volatile("" ::: "memory");
+    g_head = g_head + 1;
+    __asm volatile("cpsid i" ::: "memory");
+    if (!g_busy) pump();
+    __asm volatile("cpsie i" ::: "memory");
+}
+
+void drain_queue() {
+    while (g_busy || g_tail != g_head) {
+    }
+    g_spi.wait_idle();
+}
+
+// The strips' updates into the queue.
+class QueueSink final : public qr::display::UpdateSink {
+public:
+    bool window(uint16_t x0, uint16_t y0, uint16_t x1, uint16_t y1) override {
+        push(Op{kOpWindow, x0, y0, x1, y1, nullptr, 0});
+        return true;
+    }
+    bool pixels(const uint16_t* px, uint32_t count) override {
+        push(Op{kOpPixels, 0, 0, 0, 0, px, count});
+        return true;
+    }
+    bool rows(const uint16_t* first, uint32_t stride, uint16_t w, uint16_t h) override {
+        if (stride == w) return pixels(first, static_cast<uint32_t>(w) * h);
+        for (uint16_t r = 0; r < h; ++r) pixels(first + static_cast<uint32_t>(r) * stride, w);
+        return true;
+    }
+};
+
+// The vector table in RAM: the common one (firmware/boards/common/startup.c)
+// plus the RP2040's 32 IRQs, DMA_IRQ_0 taken here, the others to the fault
+// handler. VTOR needs a 256-byte alignment for 48 entries.
+extern "C" void (*const qr_vectors[16])(void);
+alignas(256) void (*g_vectors[16 + 32])(void);
+void irq_init() {
+    for (int i = 0; i < 16; ++i) g_vectors[i] = qr_vectors[i];
+    for (int i = 16; i < 48; ++i) g_vectors[i] = qr_vectors[3];  // HardFault's: the board's fault hook
+    g_vectors[16 + kIrqDma0] = qr_pico_dma_irq0;
+    reg(kScbVtor) = reinterpret_cast<uint32_t>(g_vectors);
+    reg(kDma + kDmaInte0) = 1u;  // channel 0
+    reg(kNvicIser) = 1u << kIrqDma0;
+}
+
 // One frame: begin_frame, then per strip clear + render_rows into one colour
-// strip while DMA sends the other. The window goes out before the first
-// strip's pixels, once the previous frame's last strip has left the SPI.
-bool render_and_send(qr::display::DcsPanel& panel, const qr::SceneGraph& graph, qr::Shading mode, int frame,
-                     qr::RenderStats& total) {
+// strip while the queue sends the other; then the strip's update (the whole
+// strip, or for partial updates what differs from the previous frame's rows)
+// goes into the queue. A full frame opens one window for the whole frame.
+bool render_and_send(const qr::SceneGraph& graph, qr::Shading mode, int frame, FrameLog& log) {
     qr::Workspace work{g_work, kWorkBytes};
+    QueueSink sink;
     sio_toggle(kPinFrameStart);
     sio_set(kPinRender);
     bool drawn = qr::begin_frame(qr_scene::kScene, graph, mode, kW, kH, work);
+    sio_clr(kPinRender);
+    const bool compare = kPartial && g_prev_valid;
     for (int row0 = 0, s = 0; drawn && row0 < kH; row0 += kStripRows, ++s) {
         const int rows = kH - row0 < kStripRows ? kH - row0 : kStripRows;
-        qr::pixel_t* color = g_strip_color[s & 1];
+        const uint32_t q = g_strips_queued;
+        qr::pixel_t* color = g_strip_color[q & 1];
+        while (g_strips_done + 1 < q) {  // strip q - 2 (the same buffer) has been read
+        }
         qr::Target strip{kW, kH, color, g_strip_depth, row0, rows};
         qr::RenderStats st{};
         sio_set(kPinRender);
         qr::clear_target(strip, qr::pixel_t{});
         drawn = qr::render_rows(qr_scene::kScene, strip, work, &st);
-        sio_clr(kPinRender);
-        total.shaded += st.shaded, total.fragments += st.fragments, total.triangles = st.triangles;
-        total.rasterized += st.rasterized, total.culled += st.culled;
-        if (!drawn) break;
-        if (s == 0) {
-            g_spi.wait_idle();
-            if (frame > 0) sio_toggle(kPinFrameSent);  // the previous frame is on the panel
-            if (frame == 1) g_spi.backlight(true);     // the first frame filled the glass
-            if (!panel.set_window(0, 0, kW - 1, kH - 1) || !panel.begin_write()) return false;
+        log.stats.shaded += st.shaded, log.stats.fragments += st.fragments, log.stats.triangles = st.triangles;
+        log.stats.rasterized += st.rasterized, log.stats.culled += st.culled;
+        if (!drawn) {
+            sio_clr(kPinRender);
+            break;
         }
-        g_spi.start_pixels(color, static_cast<uint32_t>(kW * rows));
+        qr::display::UpdateResult r{0, 0, 0};
+        if (kPartial) {
+            qr::pixel_t* prev = g_prev + static_cast<uint32_t>(row0) * kW;
+            qr::display::send_band(sink, kW, static_cast<uint16_t>(row0), static_cast<uint16_t>(rows), color,
+                                   compare ? prev : nullptr, kUpdate, &r);
+            memcpy(prev, color, sizeof(qr::pixel_t) * kW * static_cast<uint32_t>(rows));
+        } else {
+            if (s == 0) sink.window(0, 0, kW - 1, kH - 1);
+            sink.pixels(color, static_cast<uint32_t>(kW * rows));
+            r.changed_pixels = r.sent_pixels = static_cast<uint32_t>(kW * rows);
+            r.windows = s == 0;
+        }
+        sio_clr(kPinRender);
+        log.update.changed_pixels += r.changed_pixels, log.update.sent_pixels += r.sent_pixels;
+        log.update.windows += r.windows;
+        push(Op{kOpStripDone, 0, 0, 0, 0, nullptr, 0});
+        g_strips_queued = q + 1;
     }
-    sio_clr(kPinRender);
+    g_prev_valid = kPartial && drawn;
+    if (drawn) push(Op{kOpFrameDone, 0, 0, 0, 0, nullptr, static_cast<uint32_t>(frame)});
     return drawn;
 }
 
@@ -169,6 +319,7 @@ int main() {
     sio_out(kPinFrameSent);
     sio_out(kPinFrameStart);
     g_spi.init();
+    irq_init();
 
     Text t;
     const uint32_t need = qr::workspace_bytes_all_modes(qr_scene::kScene);
@@ -176,6 +327,7 @@ int main() {
     qr::display::DcsPanel panel(g_spi, qr::display::kSt7789_240x240, g_scratch, sizeof g_scratch);
     static_assert(kW == 240 && kH == 240, "the Pico-LCD-1.3 is 240x240");
     const bool panel_ok = need <= kWorkBytes && panel.init(qr::display::Rotation::r0, false);
+    g_panel = &panel;  // from here on the queue alone talks to the panel
     failures += !panel_ok;
 
     int frame = 0;
@@ -187,22 +339,26 @@ int main() {
             graph.frame[qr_scene::kPosedFrame].to_parent = qr_scene::kMeshPoses[k];
             FrameLog& log = g_log[frame];
             log.mode = static_cast<uint8_t>(m), log.pose = static_cast<uint8_t>(k), log.stats = qr::RenderStats{};
-            log.drawn = render_and_send(panel, graph, kModes[m], frame, log.stats);
+            log.update = qr::display::UpdateResult{0, 0, 0};
+            log.drawn = render_and_send(graph, kModes[m], frame, log);
             failures += !log.drawn;
         }
-    g_spi.wait_idle();
-    if (frame > 0) sio_toggle(kPinFrameSent);
+    drain_queue();
+    failures += !g_bus_ok;
 
     t << "qraster-pico cpu=" << QR_MCU_CPU_NAME << " size=" << kW << "x" << kH << " panel=" << panel.spec().name
-      << " strip_rows=" << kStripRows << " vertices=" << qr_scene::kVertexCount << " triangles=" << qr_scene::kTriangleCount
+      << " strip_rows=" << kStripRows << " update=" << kUpdateName << " frames=" << kFrames
+      << " prev_frame_bytes=" << (kPartial ? static_cast<uint32_t>(sizeof g_prev) : 0u) << " vertices=" << qr_scene::kVertexCount << " triangles=" << qr_scene::kTriangleCount
       << " workspace=" << need << " of " << kWorkBytes << (need <= kWorkBytes ? "" : " TOO SMALL")
-      << (panel_ok ? "" : " PANEL INIT FAILED");
+      << (panel_ok ? "" : " PANEL INIT FAILED") << (g_bus_ok ? "" : " BUS FAILED");
     uart_line(t);
     for (int f = 0; f < frame; ++f) {
         const FrameLog& l = g_log[f];
         t << "frame " << f << " mode=" << kModeNames[l.mode] << " pose=" << static_cast<int>(l.pose)
           << " rotate=" << qr_scene::kPoseNames[l.pose] << (l.drawn ? "" : " FAILED") << " shaded=" << l.stats.shaded
-          << " fragments=" << l.stats.fragments << " rasterized=" << l.stats.rasterized << " culled=" << l.stats.culled;
+          << " fragments=" << l.stats.fragments << " rasterized=" << l.stats.rasterized << " culled=" << l.stats.culled
+          << " update=" << kUpdateName << " changed_pixels=" << l.update.changed_pixels
+          << " sent_pixels=" << l.update.sent_pixels << " windows=" << l.update.windows;
         uart_line(t);
     }
     const bool stack_ok = qr_stack_used() < qr_stack_size();

@@ -63,6 +63,7 @@ bool Spi1Transport::write(bool data, const uint8_t* bytes, uint32_t count) {
     wait_idle();  // D/C and the frame size change only with nothing on the wire
     set_frame_bits(8);
     pin_level(kPinDc, data);
+    dc_data_ = data;
     for (uint32_t i = 0; i < count; ++i) {
         while (!(reg(kSpi1 + kSspSr) & kSspSrTnf)) drain_rx();
         reg(kSpi1 + kSspDr) = bytes[i];
@@ -71,9 +72,15 @@ bool Spi1Transport::write(bool data, const uint8_t* bytes, uint32_t count) {
 }
 
 void Spi1Transport::start_pixels(const uint16_t* px, uint32_t count) {
-    wait_idle();
-    set_frame_bits(16);
-    pin_level(kPinDc, true);
+    if (frame_bits_ == 16 && dc_data_) {
+        while (reg(kDma + kDmaCtrlTrig) & kDmaBusy) {
+        }
+    } else {
+        wait_idle();
+        set_frame_bits(16);
+        pin_level(kPinDc, true);
+        dc_data_ = true;
+    }
     reg(kDma + kDmaRead) = reinterpret_cast<uint32_t>(px);
     reg(kDma + kDmaWrite) = kSpi1 + kSspDr;
     reg(kDma + kDmaCount) = count;

@@ -8,7 +8,9 @@
 // an RGB565 buffer as 16-bit frames (the PL022 shifts the high byte first:
 // big-endian on the wire, as the ST7789 wants), while the CPU goes on with the
 // next strip. D/C, CS, the frame size and the reset line change only once the
-// DMA channel is done and the SPI is idle (wait_idle()).
+// DMA channel is done and the SPI is idle (wait_idle()); pixels that follow
+// pixels (D/C already high, 16-bit frames) start as soon as the DMA channel
+// is free, while the SPI still shifts the previous ones.
 #pragma once
 #include <stdint.h>
 
@@ -28,7 +30,8 @@ public:
     void delay_ms(uint32_t ms) override;
 
     // Starts sending count RGB565 pixels from px with D/C high, by DMA; returns
-    // at once. px must stay untouched until wait_idle() returned.
+    // at once. px must stay untouched until the DMA channel is done (its
+    // completion interrupt, or wait_idle()).
     void start_pixels(const uint16_t* px, uint32_t count);
     // Until the DMA channel has fed its last pixel and the SPI has shifted it out.
     void wait_idle();
@@ -36,6 +39,7 @@ public:
 private:
     void set_frame_bits(uint32_t bits);
     uint32_t frame_bits_ = 8;
+    bool dc_data_ = true;
 };
 
 }  // namespace pico

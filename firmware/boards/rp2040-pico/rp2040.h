@@ -51,6 +51,8 @@ constexpr uint32_t kSspSrTnf = 1u << 1, kSspSrRne = 1u << 2, kSspSrBsy = 1u << 4
 constexpr uint32_t kDma = 0x50000000, kDmaRead = 0x0, kDmaWrite = 0x4, kDmaCount = 0x8, kDmaCtrlTrig = 0xC;
 constexpr uint32_t kDmaEn = 1u << 0, kDmaSize16 = 1u << 2, kDmaIncrRead = 1u << 4, kDmaBusy = 1u << 24;
 constexpr uint32_t kDmaChainShift = 11, kDmaTreqShift = 15, kDreqSpi1Tx = 18;
+// Channel 0's completion raises DMA_IRQ_0 (IRQ 11) when INTE0 bit 0 is set; writing 1 to INTS0 bit 0 clears it.
+constexpr uint32_t kDmaInte0 = 0x404, kDmaInts0 = 0x40C, kIrqDma0 = 11;
 
 // UART0 (an ARM PL011).
 constexpr uint32_t kUart0 = 0x40034000, kUartDr = 0x0, kUartFr = 0x18, kUartIbrd = 0x24, kUartFbrd = 0x28,
@@ -59,5 +61,6 @@ constexpr uint32_t kUartFrTxff = 1u << 5, kUartFrBusy = 1u << 3;
 
 // Cortex-M0+ system control block.
 constexpr uint32_t kScbVtor = 0xE000ED08;
+constexpr uint32_t kNvicIser = 0xE000E100;  // a 1 enables the IRQ of its bit
 
 }  // namespace rp2040

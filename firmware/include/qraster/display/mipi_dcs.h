@@ -121,6 +121,9 @@ public:
     // A rectangle of a framebuffer at least the panel's size (stride in pixels):
     // window, RAMWR, rows. False if the rectangle leaves the panel.
     bool write_rect(const uint16_t* fb, uint32_t stride, uint16_t x, uint16_t y, uint16_t w, uint16_t h);
+    // Pixel data of h rows of w pixels, stride apart from first (after
+    // set_window + begin_write), packed back to back as write_rect does.
+    bool write_rows(const uint16_t* first, uint32_t stride, uint16_t w, uint16_t h);
 
     uint16_t width() const { return width_; }
     uint16_t height() const { return height_; }
