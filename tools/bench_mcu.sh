@@ -10,7 +10,9 @@
 # (tools/pico/run.mjs), in emulated cycles, not silicon: render cycles per
 # frame, frames per second of the overlapped loop, SPI busy time over the
 # frame period, against the goals gouraud >= 50 fps, phong >= 25 fps and a
-# frame period within 5 % of max(render, bus).
+# frame period within 5 % of max(render, bus); then the partial updates
+# (spans, rect: qraster_pico_spans/_rect) against full frames on a turntable
+# step: cycles, fps, bus time and bytes sent per frame.
 #
 # Then the strips (issue 11) against the whole frame: 8-row strips on mps2
 # with every vertex record and with 64, and the micro:bit's 16 KB build
@@ -154,11 +156,15 @@ for preset in mps2-m3 mps2-m0; do
 done
 
 # The Pico in rp2040js: the steady-state pose-0 frame of each mode (the
-# second pose-0 frame, which follows a frame still on the wire).
+# second pose-0 frame, which follows a frame still on the wire), full frames;
+# then per mode the three update modes (qraster_pico, _spans, _rect) on the
+# turntable step (pose 4, 3 degrees on from pose 3, which is on the wire).
 [ -f tools/pico/node_modules/rp2040js/package.json ] || die "rp2040js is not installed in tools/pico (bash tools/setup.sh)"
-log "running pico qraster_pico in rp2040js"
-node tools/pico/run.mjs build/pico/firmware/boards/qraster_pico.elf --report "$work/pico.txt" >/dev/null ||
-  die "pico: the harness failed"
+for u in "" _spans _rect; do
+  log "running pico qraster_pico$u in rp2040js"
+  node tools/pico/run.mjs "build/pico/firmware/boards/qraster_pico$u.elf" --report "$work/pico$u.txt" >/dev/null ||
+    die "pico qraster_pico$u: the harness failed"
+done
 strip_rows="$(sed -n 's/.* strip_rows=\([0-9]*\).*/\1/p' "$work/pico.txt" | head -1)"
 printf '\nRP2040 (Pico, Cortex-M0+ at 125 MHz, rp2040js emulated cycles, not silicon): 240x240 ST7789 over SPI1 at 62.5 MHz,\n'
 printf 'strips of %s rows sent by DMA while the next renders; pose 0, steady state (full-frame updates)\n' "${strip_rows:-?}"
@@ -172,4 +178,17 @@ awk '$1 == "frame" && / pose=0 / {
          mode, r, fps, util, p, over, over <= 5 ? "(<= 5 %: met)" : "(> 5 %: NOT met)",
          goal ? sprintf("; goal >= %d fps: %s", goal, fps >= goal ? "met" : "NOT met") : ""
 }' "$work/pico.txt"
-printf 'partial updates (spans/rect) are not built for the Pico yet: full frames only.\n'
+printf '\nRP2040 updates, turntable step (pose 4 after pose 3: 3 degrees about y), per mode: full frames, then only what\n'
+printf 'changed (the previous frame kept in RAM, %s B; per strip, the rules of qraster/display/partial.h)\n' \
+  "$(sed -n 's/.* prev_frame_bytes=\([0-9]*\).*/\1/p' "$work/pico_spans.txt" | head -1)"
+for mode in diffuse gouraud phong; do
+  for u in "" _spans _rect; do
+    awk -v want="$mode" '$1 == "frame" && / pose=4 / {
+      for (i = 3; i <= NF; ++i) { split($i, kv, "="); f[kv[1]] = kv[2] }
+      if (f["mode"] != want) next
+      r = f["render_cycles"]; p = f["period_cycles"]; b = f["bus_cycles"]
+      printf "RP2040  %-8s %-5s %10d cycles/frame  %6.2f fps  %5.1f %% bus   %6d bytes sent (%d of %d pixels changed, %d sent, %d windows)\n",
+             want, f["update"], r, 125e6 / p, 100 * b / p, f["sent_bytes"], f["changed_pixels"], 240 * 240, f["sent_pixels"], f["windows"]
+    }' "$work/pico$u.txt"
+  done
+done
