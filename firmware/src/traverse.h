@@ -197,56 +197,54 @@ struct Walker {
     }
 
     // Rows [y0, y1] between vertex rows, bounded by edges el (left) and er
-    // (right). Bounded: the box was clipped to the target, so a boundary
-    // may lie outside it (otherwise each row's boundary is inside the box,
-    // and the steps need no bounds). Everything the loop reads is in locals.
-    template <bool kBounded>
-    void half(int y0, int y1, int el, int er) {
+    // (right): both boundaries at the first row's ends of the box, and each
+    // edge's steps. Everything the row loops read is in locals.
+    struct Bounds {
+        int32_t exl, exr, eyl, eyr, cl, cr;
+        int xl, xr;
+        Bounds(const Setup& s, int y0, int el, int er)
+            : exl(s.ex[el]), exr(s.ex[er]), eyl(s.ey[el]), eyr(s.ey[er]),
+              cl(s.e[el] + (y0 - s.py0) * eyl), cr(s.e[er] + (y0 - s.py0) * eyr + exr * (s.px1 - s.px0)),
+              xl(s.px0), xr(s.px1) {}
+    };
+
+    // The box was clipped to the target, so a boundary may lie outside it:
+    // every step bounded, both directions tested each row.
+    void half_clipped(int y0, int y1, int el, int er) {
         if (y0 > y1) return;
         const int px0 = s.px0, px1 = s.px1;
-        const int32_t exl = s.ex[el], exr = s.ex[er], eyl = s.ey[el], eyr = s.ey[er];
-        const int32_t dy = y0 - s.py0;
-        int32_t cl = s.e[el] + dy * eyl, cr = s.e[er] + dy * eyr + exr * (px1 - px0);
-        int xl = px0, xr = px1;
+        Bounds b(s, y0, el, er);
         SpanStart* o = out + n;
         for (int y = y0, rows = y1 - y0 + 1;; ++y) {
             // Left boundary: the first x with E_l >= 0; right: the last with E_r >= 0.
-            while (cl < 0 && (!kBounded || xl < px1)) ++xl, cl += exl;
-            while ((!kBounded || xl > px0) && cl - exl >= 0) --xl, cl -= exl;
-            while (cr < 0 && (!kBounded || xr > px0)) --xr, cr -= exr;
-            while ((!kBounded || xr < px1) && cr + exr >= 0) ++xr, cr += exr;
-            if (xl <= xr && (!kBounded || (cl >= 0 && cr >= 0))) {
-                o->y = y, o->x0 = xl, o->x1 = xr;
-                ++o;
-            }
+            while (b.cl < 0 && b.xl < px1) ++b.xl, b.cl += b.exl;
+            while (b.xl > px0 && b.cl - b.exl >= 0) --b.xl, b.cl -= b.exl;
+            while (b.cr < 0 && b.xr > px0) --b.xr, b.cr -= b.exr;
+            while (b.xr < px1 && b.cr + b.exr >= 0) ++b.xr, b.cr += b.exr;
+            if (b.xl <= b.xr && b.cl >= 0 && b.cr >= 0) *o++ = SpanStart{y, b.xl, b.xr};
             if (--rows == 0) break;
-            cl += eyl, cr += eyr;
+            b.cl += b.eyl, b.cr += b.eyr;
         }
         n = static_cast<int>(o - out);
     }
 
-    // half<false> for a box that holds the triangle, where each boundary
-    // moves one way only (an edge is straight): the left one leftwards when
-    // E_l grows down the rows (eyl > 0), the right one rightwards when E_r
-    // does (eyr > 0). The first row walks both in from the box's ends, every
-    // later row steps each boundary in its one direction: the same spans as
-    // half<false>, two loop tests a row instead of four.
+    // A box that holds the triangle: each boundary is inside it and moves
+    // one way only (an edge is straight), the left one leftwards when E_l
+    // grows down the rows (eyl > 0), the right one rightwards when E_r does
+    // (eyr > 0). The first row walks both in from the box's ends, every later
+    // row steps each boundary in its one direction: two loop tests a row.
     template <bool kLeftOut, bool kRightOut>
     void half_monotone(int y0, int y1, int el, int er) {
         if (y0 > y1) return;
-        const int px0 = s.px0, px1 = s.px1;
-        const int32_t exl = s.ex[el], exr = s.ex[er], eyl = s.ey[el], eyr = s.ey[er];
-        const int32_t dy = y0 - s.py0;
-        int32_t cl = s.e[el] + dy * eyl, cr = s.e[er] + dy * eyr + exr * (px1 - px0);
-        int xl = px0, xr = px1;
+        Bounds b(s, y0, el, er);
+        int32_t cl = b.cl, cr = b.cr;
+        int xl = b.xl, xr = b.xr;
+        const int32_t exl = b.exl, exr = b.exr, eyl = b.eyl, eyr = b.eyr;
         while (cl < 0) ++xl, cl += exl;
         while (cr < 0) --xr, cr -= exr;
         SpanStart* o = out + n;
         for (int y = y0, rows = y1 - y0 + 1;; ++y) {
-            if (xl <= xr) {
-                o->y = y, o->x0 = xl, o->x1 = xr;
-                ++o;
-            }
+            if (xl <= xr) *o++ = SpanStart{y, xl, xr};
             if (--rows == 0) break;
             cl += eyl, cr += eyr;
             if (kLeftOut) {
@@ -262,7 +260,7 @@ struct Walker {
         }
         n = static_cast<int>(o - out);
     }
-    void half_free(int y0, int y1, int el, int er) {
+    void half_inside(int y0, int y1, int el, int er) {
         const bool lo = s.ey[el] > 0, ro = s.ey[er] > 0;
         if (lo) {
             if (ro) half_monotone<true, true>(y0, y1, el, er);
@@ -302,12 +300,12 @@ inline void walk(Walker& w, const Corner c[3], bool bounded) {
     int y0, y1;
     if (on(vrow[t])) w.vertex_row(vrow[t]);
     rows_between(c[t].y, c[m].y, s.py0, s.py1, y0, y1);
-    if (bounded) w.template half<true>(y0, y1, tp, t);  // above the middle vertex: the edges at the top vertex
-    else w.half_free(y0, y1, tp, t);
+    if (bounded) w.half_clipped(y0, y1, tp, t);  // above the middle vertex: the edges at the top vertex
+    else w.half_inside(y0, y1, tp, t);
     if (on(vrow[m]) && vrow[m] != vrow[t]) w.vertex_row(vrow[m]);
     rows_between(c[m].y, c[b].y, s.py0, s.py1, y0, y1);
-    if (bounded) w.template half<true>(y0, y1, b, bp);  // below: the edges at the bottom vertex
-    else w.half_free(y0, y1, b, bp);
+    if (bounded) w.half_clipped(y0, y1, b, bp);  // below: the edges at the bottom vertex
+    else w.half_inside(y0, y1, b, bp);
     if (on(vrow[b]) && vrow[b] != vrow[m] && vrow[b] != vrow[t]) w.vertex_row(vrow[b]);
 }
 

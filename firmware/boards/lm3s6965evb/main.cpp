@@ -16,6 +16,7 @@
 #include "qraster/display/ssd0323.h"
 #include "qraster/pipeline.h"
 #include "scene_data.h"
+#include "strip.h"
 #include "text.h"
 #include "uart.h"
 
@@ -59,7 +60,7 @@ FrameResult render_and_send(const qr::SceneGraph& graph, qr::display::Ssd0323& p
     FrameResult f;
     qr::Workspace work{g_work, qr::workspace_cache_bytes(qr_scene::kScene, qr_scene::kCacheSlots, qr::Shading::phong)};
     const uint32_t start = qr_ticks_now();
-    uint32_t t0 = start;
+    const uint32_t t0 = start;
     f.drawn = qr::begin_frame(qr_scene::kScene, graph, qr::Shading::phong, kW, kH, work);
     f.render_ticks += qr_ticks_since(t0);
     f.sent = f.drawn;
@@ -67,14 +68,7 @@ FrameResult render_and_send(const qr::SceneGraph& graph, qr::display::Ssd0323& p
         qr::pixel_t* color = g_strip_color[s & 1];  // not the one the interrupt may still be sending
         const int row0 = s * kStripRows;
         qr::Target strip{kW, kH, color, g_strip_depth, row0, kStripRows};
-        qr::RenderStats st{};
-        t0 = qr_ticks_now();
-        qr::clear_target(strip, qr::pixel_t{});
-        f.drawn = qr::render_rows(qr_scene::kScene, strip, work, &st);
-        f.render_ticks += qr_ticks_since(t0);
-        qr::RenderStats& a = f.stats;
-        a.shaded += st.shaded, a.fragments += st.fragments, a.triangles = st.triangles;
-        a.rasterized += st.rasterized, a.culled += st.culled, a.clipped += st.clipped, a.skipped += st.skipped;
+        f.drawn = render_strip(qr_scene::kScene, strip, work, f.stats, f.render_ticks);
         // The window waits for strip s-1 to be out; then strip s goes to the interrupt.
         f.sent = f.drawn && panel.set_window(0, row0, kW, kStripRows) && g_ssi.send_gray4(color, kW * kStripRows);
     }

@@ -20,6 +20,7 @@
 #include "scene_data.h"
 #include "report.h"
 #include "semihost.h"
+#include "strip.h"
 #include "text.h"
 
 extern "C" uint32_t __data_start[], __data_end[], __bss_start[], __bss_end[];
@@ -56,20 +57,13 @@ struct FrameResult {
 FrameResult render_strips(const qr::SceneGraph& graph, qr::Shading mode, qr::display::DcsPanel& panel) {
     FrameResult f;
     qr::Workspace work{g_work, qr::workspace_cache_bytes(qr_scene::kScene, qr_scene::kCacheSlots, mode)};
-    uint32_t t0 = qr_ticks_now();
+    const uint32_t t0 = qr_ticks_now();
     f.drawn = qr::begin_frame(qr_scene::kScene, graph, mode, kW, kH, work);
     f.ticks += qr_ticks_since(t0);
     f.sent = f.drawn;
     for (int row0 = 0; f.drawn && f.sent && row0 < kH; row0 += kStripRows) {
         qr::Target strip{kW, kH, g_strip_color, g_strip_depth, row0, kStripRows};
-        qr::RenderStats st{};
-        t0 = qr_ticks_now();
-        qr::clear_target(strip, qr::pixel_t{});
-        f.drawn = qr::render_rows(qr_scene::kScene, strip, work, &st);
-        f.ticks += qr_ticks_since(t0);
-        qr::RenderStats& s = f.stats;
-        s.shaded += st.shaded, s.fragments += st.fragments, s.triangles = st.triangles;
-        s.rasterized += st.rasterized, s.culled += st.culled, s.clipped += st.clipped, s.skipped += st.skipped;
+        f.drawn = render_strip(qr_scene::kScene, strip, work, f.stats, f.ticks);
         for (int i = 0; i < kW * kStripRows; ++i) f.covered += g_strip_depth[i] != qr::kDepthMax;
         // The strip's window and RAMWR, then its pixels (through the depth strip as scratch).
         f.sent = f.drawn && panel.set_window(0, static_cast<uint16_t>(row0), kW - 1, static_cast<uint16_t>(row0 + kStripRows - 1)) &&

@@ -14,6 +14,7 @@
 #include "scene_data.h"
 #include "report.h"
 #include "semihost.h"
+#include "strip.h"
 #include "text.h"
 
 namespace {
@@ -53,21 +54,13 @@ __attribute__((noinline)) uint32_t render_strips(const qr::SceneGraph& graph, qr
         QR_STRIP_CACHE_SLOTS ? qr::workspace_cache_bytes(qr_scene::kScene, QR_STRIP_CACHE_SLOTS, mode) : kWorkBytes;
     qr::Workspace work{g_work, bytes};
     uint32_t ticks = 0;
-    uint32_t t0 = qr_ticks_now();
+    const uint32_t t0 = qr_ticks_now();
     drawn = qr::begin_frame(qr_scene::kScene, graph, mode, kW, kH, work);
     ticks += qr_ticks_since(t0);
     for (int row0 = 0; drawn && row0 < kH; row0 += kStripRows) {
         const int rows = kH - row0 < kStripRows ? kH - row0 : kStripRows;
         qr::Target strip{kW, kH, g_strip_color, g_strip_depth, row0, rows};
-        qr::RenderStats st{};
-        t0 = qr_ticks_now();
-        qr::clear_target(strip, qr::pixel_t{});
-        drawn = qr::render_rows(qr_scene::kScene, strip, work, &st);
-        ticks += qr_ticks_since(t0);
-        total.shaded += st.shaded, total.fragments += st.fragments, total.triangles = st.triangles;
-        total.rasterized += st.rasterized, total.culled += st.culled, total.clipped += st.clipped;
-        for (int v = 0; v < 4; ++v) total.variant[v] += st.variant[v];
-        total.skipped += st.skipped;
+        drawn = render_strip(qr_scene::kScene, strip, work, total, ticks);
         for (int i = 0; i < kW * rows; ++i) g_color[row0 * kW + i] = g_strip_color[i], g_depth[row0 * kW + i] = g_strip_depth[i];
     }
     return ticks;
