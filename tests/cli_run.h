@@ -27,6 +27,23 @@ inline std::string shell_quote(const std::string& s) {
     return out + "'";
 }
 
+// A triangle in front of a camera at +Z (embedded buffer, a few milliseconds
+// to render): wound to face the camera, or, facing_camera false, away from
+// it until it turns past 90 degrees about Y.
+inline std::string triangle_gltf(bool facing_camera = true) {
+    // (-1,-1,0) (1,-1,0) (0,1,0), or (-1,-1,0) (0,1,0) (1,-1,0), as little-endian floats
+    const char* points = facing_camera ? "AACAvwAAgL8AAAAAAACAPwAAgL8AAAAAAAAAAAAAgD8AAAAA"
+                                       : "AACAvwAAgL8AAAAAAAAAAAAAgD8AAAAAAACAPwAAgL8AAAAA";
+    return std::string(R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,1]}],)"
+                       R"("nodes":[{"name":"tri","mesh":0},{"name":"cam","camera":0,"translation":[0,0,3]}],)"
+                       R"("cameras":[{"type":"perspective","perspective":{"yfov":0.8,"znear":0.1}}],)"
+                       R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+                       R"("accessors":[{"bufferView":0,"componentType":5126,"type":"VEC3","count":3}],)"
+                       R"("bufferViews":[{"buffer":0,"byteLength":36}],)"
+                       R"("buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,)") +
+           points + R"("}]})";
+}
+
 struct CliRun {
     int exit_code = -1;
     std::string out, err;

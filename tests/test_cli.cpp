@@ -36,16 +36,7 @@ using qr::test::read_all;
 using qr::test::write_all;
 
 // A triangle facing a camera, embedded buffer: renders in a few milliseconds.
-const char* kTriangleGltf =
-    R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,1]}],)"
-    R"("nodes":[{"name":"tri","mesh":0},{"name":"cam","camera":0,"translation":[0,0,3]}],)"
-    R"("cameras":[{"type":"perspective","perspective":{"yfov":0.8,"znear":0.1}}],)"
-    R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
-    R"("accessors":[{"bufferView":0,"componentType":5126,"type":"VEC3","count":3}],)"
-    R"("bufferViews":[{"buffer":0,"byteLength":36}],)"
-    // (-1,-1,0) (1,-1,0) (0,1,0) as little-endian floats
-    R"("buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,)"
-    R"(AACAvwAAgL8AAAAAAACAPwAAgL8AAAAAAAAAAAAAgD8AAAAA"}]})";
+const std::string kTriangleGltf = qr::test::triangle_gltf();
 
 class Cli : public qr::test::TestDir {
 protected:

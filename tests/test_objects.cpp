@@ -167,15 +167,21 @@ TEST_F(ObjectsCli, SpecularBehindIsAFlagForEveryMaterial) {
 
 namespace {
 
+// The square (-1..1)^2 at z = 0 facing +Z, two triangles, material 0.
+nlohmann::json square_primitive(qr::test::Gltf& g) {
+    const int pos = g.vec3({-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0});
+    nlohmann::json prim = qr::test::primitive(pos, g.indices<uint16_t>({0, 1, 2, 0, 2, 3}, qr::test::kUShort));
+    prim["material"] = 0;
+    return prim;
+}
+
 // A square facing +Z seen from behind (the camera at -Z looking +Z, the light
 // beside it), as Khronos' TwoSidedPlane is seen by a camera on its back.
 qr::test::Gltf square_seen_from_behind(bool double_sided) {
     using qr::test::Gltf;
     using json = nlohmann::json;
     Gltf g;
-    const int pos = g.vec3({-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0});
-    json prim = qr::test::primitive(pos, g.indices<uint16_t>({0, 1, 2, 0, 2, 3}, qr::test::kUShort));
-    prim["material"] = 0;
+    const json prim = square_primitive(g);
     g.mesh(json::array({prim}), "square");
     g.doc["materials"] = json::array({json{{"doubleSided", double_sided}}});
     g.doc["cameras"] = json::array({json{{"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.1}}}}});
@@ -352,10 +358,7 @@ qr::test::Gltf squares(bool instanced) {
     using qr::test::Gltf;
     using json = nlohmann::json;
     Gltf g;
-    const int pos = g.vec3({-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0});
-    const int idx = g.indices<uint16_t>({0, 1, 2, 0, 2, 3}, qr::test::kUShort);
-    json prim = qr::test::primitive(pos, idx);
-    prim["material"] = 0;
+    const json prim = square_primitive(g);
     for (int k = 0; k < (instanced ? 1 : 3); ++k) g.mesh(json::array({prim}), "square");
     g.doc["materials"] = json::array({json{{"pbrMetallicRoughness", {{"baseColorFactor", {0.9, 0.6, 0.3, 1}}}}}});
     g.doc["cameras"] = json::array({json{{"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.1}}}}});

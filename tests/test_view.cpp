@@ -380,16 +380,7 @@ TEST_F(View, AFrameThatDrawsNothingSaysWhyInTheTitleAndOnceOnStderr) {
     // A triangle wound clockwise seen from the camera at +Z: its front faces
     // away until it turns past 90 degrees about Y.
     scene_ = file("away.gltf").string();
-    qr::test::write_all(scene_,
-                        R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,1]}],)"
-                        R"("nodes":[{"name":"tri","mesh":0},{"name":"cam","camera":0,"translation":[0,0,3]}],)"
-                        R"("cameras":[{"type":"perspective","perspective":{"yfov":0.8,"znear":0.1}}],)"
-                        R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
-                        R"("accessors":[{"bufferView":0,"componentType":5126,"type":"VEC3","count":3}],)"
-                        R"("bufferViews":[{"buffer":0,"byteLength":36}],)"
-                        // (-1,-1,0) (0,1,0) (1,-1,0) as little-endian floats
-                        R"("buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,)"
-                        R"(AACAvwAAgL8AAAAAAAAAAAAAgD8AAAAAAACAPwAAgL8AAAAA"}]})");
+    qr::test::write_all(scene_, qr::test::triangle_gltf(false));
     const std::string why =
         "nothing drawn: the mesh faces away from the camera (1 triangle, seen from the back; back faces are not drawn)";
     start_view({"--paused", "--size", "64x64", "--zoom", "2", "--rotate", "0,60,0"});
