@@ -7,15 +7,17 @@
 // Fragment programs, chosen per triangle (PhongTriangle::setup):
 //   Frag<0>, fast (the bunny's triangles): N, L and V interpolated
 //     perspective-correctly (corner values weighted by r_k = w_0 / w_k; only
-//     their directions matter) and each re-normalised per fragment by one
-//     Newton step: N's from a table seed, L's and V's from 1/|L|, 1/|V|
-//     interpolated linearly across the triangle. That seed is within
-//     (eps + rho)^2 / 3 of the exact length, eps the triangle's size against
-//     its distance to the light (or eye) and rho the spread of the weights;
-//     the triangle is drawn so when the Newton step squares that to under
-//     2^-13, its weights lie in [0.9, 1.1] and its vertex normals are less
-//     than 90 degrees apart (then |N| interpolated stays above 0.52 and the
-//     seed table covers it).
+//     their directions matter), L and V scaled per triangle by 1 / |L_0|,
+//     1 / |V_0| (vertex 0's lengths), so all three arrive with a length in
+//     [0.52, 1.38] (Q14). Each is re-normalised per fragment by one Newton
+//     step from the same 256-entry seed table over |x|^2 (seed within 0.73 %,
+//     so the step leaves 2^-13.6 at worst, 2^-15 for L and V). The triangle
+//     is drawn so when its weights lie in [0.9, 1.1], the frame's eps (the
+//     chord between the L or V directions at two corners) is below 1/4 and
+//     its vertex normals are less than 90 degrees apart: then |N| stays above
+//     0.52, and |L|, |V| (r_k |L_k| / |L_0| at the corners, within 1 +- eps
+//     of r_k, and the interpolation's shortening cos(eps)) in
+//     [0.65, 1.38], inside the table.
 //   Frag<2>, unlit by the highlight: as Frag<0> without V and the specular
 //     term, for a triangle where no fragment can reach the highlight: |d| at
 //     each corner minus how far d can move inside the triangle (4 |dN| +
@@ -38,10 +40,12 @@ namespace qr {
 
 namespace phong {
 
-// 2^21 / sqrt(nn16) for nn16 = |N|^2 / 2^14 at the centre of [128 i, 128 (i+1)),
-// and its square >> 16: the seed of 2^28 / |N| for one Newton step.
+// The seed of 1/|x| for one Newton step, |x|^2 = q / 2^28 (x in Q14) in
+// [0, 2): entry i covers q in [i, i + 1) 2^21, ln = 2^14 / sqrt(q_c / 2^28)
+// at its centre q_c = (i + 1/2) 2^21 (saturated to 16 bits below i = 8, an
+// entry no program reads), sq = ln^2 >> 16.
 struct LengthSeeds {
-    uint16_t ln[160], sq[160];
+    uint16_t ln[256], sq[256];
 };
 constexpr uint32_t isqrt32(uint64_t n) {
     uint64_t lo = 0, hi = 1ull << 32;
@@ -53,8 +57,8 @@ constexpr uint32_t isqrt32(uint64_t n) {
 }
 constexpr LengthSeeds make_length_seeds() {
     LengthSeeds t{};
-    for (uint64_t i = 0; i < 160; ++i) {
-        // 2^21 / sqrt(128 (i + 1/2)) = sqrt(2^42 / (64 (2 i + 1)))
+    for (uint64_t i = 0; i < 256; ++i) {
+        // 2^14 / sqrt((i + 1/2) / 128) = sqrt(2^42 / (64 (2 i + 1)))
         const uint32_t ln = isqrt32((1ull << 42) / (64 * (2 * i + 1)));
         t.ln[i] = static_cast<uint16_t>(ln > 0xFFFF ? 0xFFFF : ln);
         t.sq[i] = static_cast<uint16_t>((static_cast<uint64_t>(t.ln[i]) * t.ln[i]) >> 16);
@@ -63,28 +67,21 @@ constexpr LengthSeeds make_length_seeds() {
 }
 inline constexpr LengthSeeds kLengthSeeds = make_length_seeds();
 
-// One Newton step y (3 - q y^2) / 2 towards 2^28 / sqrt(q) from the seed g
-// (q = |L|^2 < 3 (1.1 2^15)^2 < 2^32, g < 2^16); relative error 1.5 e^2 +
-// 2^-14 for a seed within e. Unsigned where the operands reach 2^31: g^2,
-// and g times 3 - q g^2 (in [0, 3 2^14) for any seed within 70 %).
-inline int32_t newton_inv_length(int32_t g, uint32_t q) {
-    const uint32_t ug = static_cast<uint32_t>(g);
-    const int32_t t = static_cast<int32_t>((q >> 14) * ((ug * ug) >> 16));  // q g^2 / 2^56, as Q26
-    const int32_t f = ((3 << 26) - t) >> 12;
-    return static_cast<int32_t>((ug * static_cast<uint32_t>(f < 0 ? 0 : f)) >> 15);
-}
-// |x|^2 of a varying vector whose components fit 16 bits: below 3 2^32 / 4.
+// |x|^2 of a varying vector (components below 2^15 in magnitude): Q28 for x in Q14.
 inline uint32_t length2(int32_t x, int32_t y, int32_t z) {
     return static_cast<uint32_t>(x * x) + static_cast<uint32_t>(y * y) + static_cast<uint32_t>(z * z);
 }
 
-// 2^28 / |N| for N interpolated from the weighted unit normals (nn16 = |N|^2 / 2^14
-// in [0.27, 1.21] 2^14): the table's seed and one Newton step.
-inline int32_t inv_normal_length(int32_t nn16) {
-    uint32_t i = static_cast<uint32_t>(nn16) >> 7;
-    i = i > 159 ? 159 : i;
+// 2^28 / |x| (1/|x| as Q14 for x in Q14) from q = |x|^2 (Q28) with |x| in
+// [0.52, 1.4]: the table's seed (relative error e <= 2^-9 / (|x|^2) <= 0.73 %)
+// and one Newton step y (3 - q y^2) / 2, which leaves 1.5 e^2 + 2^-14
+// (arithmetic) = 2^-13.6 at |x| = 0.52, 2^-14.9 from |x| = 0.65. Every
+// operand stays below 2^31: nn16 < 2^15, sq < 2^14, ln, f < 2^15.
+inline int32_t inv_length(uint32_t q) {
+    const int32_t nn16 = static_cast<int32_t>(q >> 14);     // |x|^2 as Q14, below 2^15
+    const uint32_t i = static_cast<uint8_t>(nn16 >> 7);    // < 2^8 for |x|^2 < 2 (the cast: never out of the table)
     const int32_t ln0 = kLengthSeeds.ln[i], sq0 = kLengthSeeds.sq[i];
-    const int32_t t = nn16 * sq0;  // x y^2 2^26
+    const int32_t t = nn16 * sq0;                           // q y^2 2^26
     return (ln0 * (((3 << 26) - t) >> 12)) >> 15;
 }
 
@@ -110,10 +107,11 @@ struct PhongFrag;
 // the specular term where N.L <= 0 too), a choice per triangle, not per pixel.
 template <bool kBehind>
 struct PhongFastLit {
-    // N' (r-weighted, |N'| <= 1.1 * 2^14), L, V (|component| < 1.1 * 2^15, weighted),
-    // 2^28 / |L|, 2^28 / |V|: each value << 14 (plus half, so the shift rounds).
-    static constexpr int kVaryings = 11;
-    static constexpr int kGroups = 5, kGroupSize[5] = {3, 3, 3, 1, 1};
+    // N' (r-weighted, |N'| in [0.52, 1.1] 2^14), L', V' (r-weighted and scaled
+    // per triangle, lengths in [0.65, 1.38] 2^14): each value << 14 (plus
+    // half, so the shift rounds).
+    static constexpr int kVaryings = 9;
+    static constexpr int kGroups = 3, kGroupSize[3] = {3, 3, 3};
     static constexpr bool kPrecise = false;
     struct Const {};
     static void shade(const Uniforms& u, const Const&, const uint32_t v[], int32_t rgb[3]) {
@@ -121,34 +119,31 @@ struct PhongFastLit {
                       nz = static_cast<int32_t>(v[2]) >> 14;
         const int32_t lx = static_cast<int32_t>(v[3]) >> 14, ly = static_cast<int32_t>(v[4]) >> 14,
                       lz = static_cast<int32_t>(v[5]) >> 14;
-        const int32_t vx = static_cast<int32_t>(v[6]) >> 14, vy = static_cast<int32_t>(v[7]) >> 14,
-                      vz = static_cast<int32_t>(v[8]) >> 14;
+        const int32_t ex = static_cast<int32_t>(v[6]) >> 14, ey = static_cast<int32_t>(v[7]) >> 14,
+                      ez = static_cast<int32_t>(v[8]) >> 14;
+        // 1/|N|, 1/|L|, 1/|V| as Q14: the table's seeds and one Newton step each.
+        const int32_t yn = phong::inv_length(phong::length2(nx, ny, nz));
 #if QR_PHONG_LV_PER_VERTEX
-        const int32_t ll = 1 << 14, lv = 1 << 14;  // not re-normalised (not the seed's model)
-        (void)v[9], (void)v[10];
+        const int32_t yl = 1 << 14, ye = 1 << 14;  // unit per vertex, not re-normalised (not the seed's model)
 #else
-        // 2^28 / |L|, 2^28 / |V|: the linear seeds and one Newton step.
-        const int32_t ll = phong::newton_inv_length(static_cast<int32_t>(v[9] >> 14), phong::length2(lx, ly, lz));
-        const int32_t lv = phong::newton_inv_length(static_cast<int32_t>(v[10] >> 14), phong::length2(vx, vy, vz));
+        const int32_t yl = phong::inv_length(phong::length2(lx, ly, lz));
+        const int32_t ye = phong::inv_length(phong::length2(ex, ey, ez));
 #endif
-        const int32_t nl = nx * lx + ny * ly + nz * lz;  // <= |N||L| < 2^30.1
-        const int32_t nn = nx * nx + ny * ny + nz * nz;  // < 1.21 * 2^28
-        const int32_t nl16 = (((nl + (1 << 13)) >> 14) * ll) >> 14;  // |N| (N^.L^)
-        const int32_t nn16 = nn >> 14;                                // in [0.27, 1.21] 2^14
-        const int32_t ln = phong::inv_normal_length(nn16);            // 2^28 / |N|
-        const int32_t n_cos = (nl16 * ln) >> 14;                      // N^.L^, Q14
+        const int32_t nl = nx * lx + ny * ly + nz * lz;              // |N||L| (N^.L^) < 1.52 2^28
+        const int32_t nl16 = (((nl + (1 << 13)) >> 14) * yl) >> 14;  // |N| (N^.L^), Q14
+        const int32_t n_cos = (nl16 * yn) >> 14;                     // N^.L^, Q14
         uint32_t spec = 0;
         if (n_cos > 0 || kBehind) {
-            const int32_t y = (ln * ln) >> 14;  // 2^28 / nn16
-            // D = 2 (N.L^) N - |N|^2 (L^ + V^) = |N|^2 d; d = D / |N|^2 in Q14.
-            const int32_t hx = (lx * ll + vx * lv) >> 14, hy = (ly * ll + vy * lv) >> 14, hz = (lz * ll + vz * lv) >> 14;
-            const int32_t k2 = 2 * nl16;
-            constexpr int32_t kSat = (1 << 15) - 1;
-            int32_t dx = (k2 * nx - nn16 * hx) >> 14, dy = (k2 * ny - nn16 * hy) >> 14, dz = (k2 * nz - nn16 * hz) >> 14;
-            dx = dx > kSat ? kSat : (dx < -kSat ? -kSat : dx);
-            dy = dy > kSat ? kSat : (dy < -kSat ? -kSat : dy);
-            dz = dz > kSat ? kSat : (dz < -kSat ? -kSat : dz);
-            spec = pow_lookup_u(*u.material.pow, u_from_d((dx * y) >> 14, (dy * y) >> 14, (dz * y) >> 14));
+            // d = 2 (N^.L^) N^ - L^ - V^ (Q14): a = 2 (N^.L^) / |N| (Q14, below
+            // 2^16), each product below 2^29 (a nx is 2 (N^.L^) N^x), the sum
+            // of three below 2^30. |d| <= 2 + 2^-10 for vectors within
+            // 2^-13 of unit length, so |d|^2 (Q28) stays below 2^30.1: no
+            // component needs a clamp.
+            const int32_t a = (2 * n_cos * yn) >> 14;
+            const int32_t dx = (a * nx - yl * lx - ye * ex) >> 14, dy = (a * ny - yl * ly - ye * ey) >> 14,
+                          dz = (a * nz - yl * lz - ye * ez) >> 14;
+            const uint32_t d2 = static_cast<uint32_t>(dx * dx) + static_cast<uint32_t>(dy * dy) + static_cast<uint32_t>(dz * dz);
+            spec = pow_lookup_u(*u.material.pow, d2 >> 9);  // u = |d|^2 / 2, Q20
         }
         compose(u.material, n_cos, spec, rgb);
         rgb[0] >>= 16, rgb[1] >>= 16, rgb[2] >>= 16;
@@ -162,9 +157,9 @@ struct PhongFrag<4> : PhongFastLit<true> {};
 
 template <>
 struct PhongFrag<2> {
-    // Frag<0>'s N, L and 2^28 / |L|: the diffuse term only.
-    static constexpr int kVaryings = 7;
-    static constexpr int kGroups = 3, kGroupSize[3] = {3, 3, 1};
+    // Frag<0>'s N' and L': the diffuse term only.
+    static constexpr int kVaryings = 6;
+    static constexpr int kGroups = 2, kGroupSize[2] = {3, 3};
     static constexpr bool kPrecise = false;
     struct Const {};
     static void shade(const Uniforms& u, const Const&, const uint32_t v[], int32_t rgb[3]) {
@@ -173,15 +168,13 @@ struct PhongFrag<2> {
         const int32_t lx = static_cast<int32_t>(v[3]) >> 14, ly = static_cast<int32_t>(v[4]) >> 14,
                       lz = static_cast<int32_t>(v[5]) >> 14;
 #if QR_PHONG_LV_PER_VERTEX
-        const int32_t ll = 1 << 14;
-        (void)v[6];
+        const int32_t yl = 1 << 14;
 #else
-        const int32_t ll = phong::newton_inv_length(static_cast<int32_t>(v[6] >> 14), phong::length2(lx, ly, lz));
+        const int32_t yl = phong::inv_length(phong::length2(lx, ly, lz));
 #endif
         const int32_t nl = nx * lx + ny * ly + nz * lz;
-        const int32_t nn16 = (nx * nx + ny * ny + nz * nz) >> 14;
-        const int32_t nl16 = (((nl + (1 << 13)) >> 14) * ll) >> 14;
-        const int32_t n_cos = (nl16 * phong::inv_normal_length(nn16)) >> 14;
+        const int32_t nl16 = (((nl + (1 << 13)) >> 14) * yl) >> 14;
+        const int32_t n_cos = (nl16 * phong::inv_length(phong::length2(nx, ny, nz))) >> 14;
         const MaterialLevels& m = u.material;
         const int32_t d = n_cos > 0 ? n_cos : 0;
         for (int c = 0; c < 3; ++c) rgb[c] = (m.ambient[c] + ((m.diffuse[c] * d) >> m.diffuse_shift)) >> 16;
@@ -264,15 +257,10 @@ struct PhongTriangle {
             rmax = r[k] > rmax ? r[k] : rmax;
         }
         if (rmin < 14746 || rmax > 18022) return -1;  // r in [0.9, 1.1]
-        // 1/|L| linear across the triangle: within (eps + rho)^2 / 3 <= 2 (eps^2 +
-        // rho^2) / 3 of the exact length (1.25: the weights' effect on eps); the
-        // Newton step needs it within 2^-7.
-        const uint32_t spread = static_cast<uint32_t>(rmax - rmin);     // < 2^12
-        const uint32_t rho2 = (spread * spread * 5) >> 2;                 // >= rho^2 2^28
-        const uint32_t e2 = static_cast<uint32_t>(el > ev ? el : ev);     // Q14
-        if (e2 >= (1u << 12)) return -1;
-        constexpr uint32_t kLim = 3u << 20;  // 1.5 * 2^-7 in Q28
-        if (rho2 + ((e2 * e2 * 5) >> 2) > kLim) return -1;
+        // The L and V directions at two corners at most eps apart (chord):
+        // below 1/4 keeps their lengths inside the seed table (Frag<0>).
+        const uint32_t e_max = static_cast<uint32_t>(el > ev ? el : ev);  // Q14
+        if (e_max >= (1u << 12)) return -1;
         // The highlight: |d| moves by at most 4 |dN| + 3 |dL| + |dV| (+ the
         // arithmetic's 2^-9): if every corner's |d| exceeds that plus the
         // pow table's end, no fragment has a highlight.
@@ -281,36 +269,29 @@ struct PhongTriangle {
                                                      : (pv[1]->d2 < pv[2]->d2 ? pv[1]->d2 : pv[2]->d2);
         const bool highlight =
             !QR_PHONG_UNLIT || b >= (1 << 16) || d2min < ((static_cast<uint32_t>(b) * static_cast<uint32_t>(b)) >> 17);
+        // L' = r_k L_k / |L_0| (Q14): L_k times (r_k 2^27 / |L_0|) >> 14 (below
+        // 18022 * 29311 < 2^29 before the shift, 2^15 after), then >> 13. Its
+        // length at a corner is r_k |L_k| / |L_0|, within [0.9, 1.1] (1 +- eps)
+        // (|L_k - L_0| <= the longest edge, |L_0| >= the nearest distance).
+        const int32_t il0 = pv[0]->il, iv0 = pv[0]->iv;
         for (int k = 0; k < 3; ++k) {
             const int32_t* n = t.attr[k];  // N (Q14) first
             const phong::Vertex& x = *pv[k];
-            // 1/|r L| = (1/|L|) / r, 1/r = w_k / w_0 (Q14).
-            const int32_t ir = k == 0 ? (1 << 14) : weight_q14(t, 0, k);
+            const int32_t rk = r[k];
 #if QR_PHONG_LV_PER_VERTEX
             // Not the seed's: the unit L, V of the vertex, interpolated as they are.
-            int32_t lk[3], vk[3];
-            for (int j = 0; j < 3; ++j) lk[j] = (x.l[j] * x.il) >> 13, vk[j] = (x.v[j] * x.iv) >> 13;
-            const int32_t ill = 1 << 14, ivv = 1 << 14;
-            (void)ir;
+            const int32_t sl = x.il, sv = x.iv;
+            (void)il0, (void)iv0;
 #else
-            const int32_t* lk = nullptr;
-            const int32_t* vk = nullptr;
-            // 2^28 / |L| from 2^27 / |L|, divided by r.
-            const int32_t ill = (static_cast<int32_t>(x.il) * ir) >> 13, ivv = (static_cast<int32_t>(x.iv) * ir) >> 13;
+            const int32_t sl = (rk * il0) >> 14, sv = (rk * iv0) >> 14;
 #endif
+            int32_t* o = out.buf[k];
             for (int j = 0; j < 3; ++j) {
-                out.buf[k][j] = ((n[j] * r[k] + (1 << 13)) >> 14) * (1 << 14) + (1 << 13);
-                const int32_t lj = lk ? lk[j] : (x.l[j] * r[k] + (1 << 13)) >> 14;
-                const int32_t vj = vk ? vk[j] : (x.v[j] * r[k] + (1 << 13)) >> 14;
-                out.buf[k][3 + j] = lj * (1 << 14) + (1 << 13);
-                if (highlight) out.buf[k][6 + j] = vj * (1 << 14) + (1 << 13);
+                o[j] = ((n[j] * rk + (1 << 13)) >> 14) * (1 << 14) + (1 << 13);
+                o[3 + j] = ((x.l[j] * sl + (1 << 12)) >> 13) * (1 << 14) + (1 << 13);
             }
-            if (highlight) {
-                out.buf[k][9] = ill * (1 << 14) + (1 << 13);
-                out.buf[k][10] = ivv * (1 << 14) + (1 << 13);
-            } else {
-                out.buf[k][6] = ill * (1 << 14) + (1 << 13);
-            }
+            if (highlight)
+                for (int j = 0; j < 3; ++j) o[6 + j] = ((x.v[j] * sv + (1 << 12)) >> 13) * (1 << 14) + (1 << 13);
         }
         return !highlight ? 2 : u.material.specular_behind ? 4 : 0;
     }

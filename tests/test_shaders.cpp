@@ -141,7 +141,7 @@ Worst fast_programs_error(double shininess, double tilt, int count, uint32_t see
             // screen barycentrics are the perspective weights' l_k / w_k ratios
             // inverted; for the comparison use the screen weights directly.
             uint32_t v[qr::kMaxVaryings];
-            const int nv = variant == 0 ? 11 : variant == 2 ? 7 : 0;
+            const int nv = variant == 0 ? qr::PhongFrag<0>::kVaryings : variant == 2 ? qr::PhongFrag<2>::kVaryings : 0;
             for (int j = 0; j < nv; ++j)
                 v[j] = uint32_t(int64_t(std::llround(l[0] * corners.v[0][j] + l[1] * corners.v[1][j] + l[2] * corners.v[2][j])));
             int32_t rgb[3];
