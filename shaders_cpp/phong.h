@@ -86,15 +86,17 @@ inline int32_t inv_length(uint32_t q) {
 }
 
 // What the vertex program leaves: L and V scaled by the frame's shifts
-// (Uniforms::light_field, eye_field), their inverse lengths, and |d|^2 at the
-// vertex for the highlight bound.
+// (Uniforms::light_field, eye_field), their inverse lengths, and for the
+// triangle's choice of program N.L, N.V and |S|^2 of the unit vectors
+// (S = L + V).
 struct Vertex {
     int16_t l[3], v[3];
     uint16_t il, iv;  // 2^27 / |L|, 2^27 / |V| (valid when ok)
-    uint16_t d2;      // |2 (N.L) N - L - V|^2 of the unit vectors, Q11, saturated
     int16_t n_dot_l;  // N.L, Q14
+    uint16_t s2;      // |S|^2, Q14, saturated (|S| <= 2)
+    int16_t n_dot_v;  // N.V, Q14
     uint8_t ok;       // |L|, |V| >= 4579: the fast programs' range
-    uint8_t unused[3];
+    uint8_t unused;
 };
 static_assert(sizeof(Vertex) % 4 == 0, "phong::Vertex: whole words");
 
@@ -261,14 +263,49 @@ struct PhongTriangle {
         // below 1/4 keeps their lengths inside the seed table (Frag<0>).
         const uint32_t e_max = static_cast<uint32_t>(el > ev ? el : ev);  // Q14
         if (e_max >= (1u << 12)) return -1;
-        // The highlight: |d| moves by at most 4 |dN| + 3 |dL| + |dV| (+ the
-        // arithmetic's 2^-9): if every corner's |d| exceeds that plus the
-        // pow table's end, no fragment has a highlight.
-        const int32_t b = 4 * chord_n + 3 * el + ev + 32 + u.material.pow_end_d_q14;
-        const uint32_t d2min = pv[0]->d2 < pv[1]->d2 ? (pv[0]->d2 < pv[2]->d2 ? pv[0]->d2 : pv[2]->d2)
-                                                     : (pv[1]->d2 < pv[2]->d2 ? pv[1]->d2 : pv[2]->d2);
-        const bool highlight =
-            !QR_PHONG_UNLIT || b >= (1 << 16) || d2min < ((static_cast<uint32_t>(b) * static_cast<uint32_t>(b)) >> 17);
+        // The highlight. At a fragment (unit N, L, V; S = L + V)
+        //   |d|^2 = |2 (N.L) N - S|^2 = |S|^2 - 4 (N.L)(N.V),
+        // and 4 (N.L)(N.V) <= (N.S)^2. Over the triangle N = sum mu_k N_k /
+        // |sum mu_k N_k| (mu_k >= 0, summing to 1) with |sum mu_k N_k|^2 >=
+        // min N_j.N_k = 1 - chord_n^2 / 2 =: m; L and V move from a corner's by
+        // at most eps_L, eps_V (+ the vertex values' rounding: dl, dv), S by
+        // ds = dl + dv, so sum mu_k N_k.L lies below A = max a_k + dl (a_k =
+        // N_k.L_k), .V below B = max b_k + dv, .S within [min c_k - ds, max c_k
+        // + ds] (c_k = a_k + b_k), and |S|^2 >= min |S_k|^2 - 4 ds (|S| <= 2).
+        // Where N.L <= 0 there is no specular term (unless specular_behind),
+        // so where N.L > 0: 4 (N.L)(N.V) <= min(4 A+ B+, max(hi, 0)^2) / m
+        // (x+ = max(x, 0)); with specular_behind max(|hi|, |lo|)^2 / m. No
+        // fragment has a highlight where |S|^2 minus that exceeds the square
+        // of the pow table's end plus the fragment arithmetic's 2^-9 in |d|:
+        // (min |S_k|^2 - 4 ds - e^2) m >= P, in Q14 x Q14 (every term below
+        // 2^32: A, B < 2^14 + 2^12 + 16, |hi|, |lo| < 2^15 + 2^13 + 32).
+        bool highlight = true;
+        if (QR_PHONG_UNLIT) {
+            const int32_t dl = el + 16, dv = ev + 16, ds = dl + dv;  // Q14; 16: the vertex values' rounding
+            const int32_t a0 = pv[0]->n_dot_l, a1 = pv[1]->n_dot_l, a2 = pv[2]->n_dot_l;
+            const int32_t b0 = pv[0]->n_dot_v, b1 = pv[1]->n_dot_v, b2 = pv[2]->n_dot_v;
+            const int32_t c0 = a0 + b0, c1 = a1 + b1, c2 = a2 + b2;
+            const int32_t hi = (c0 > c1 ? (c0 > c2 ? c0 : c2) : (c1 > c2 ? c1 : c2)) + ds;
+            uint32_t p2;
+            if (!u.material.specular_behind) {
+                const int32_t A = (a0 > a1 ? (a0 > a2 ? a0 : a2) : (a1 > a2 ? a1 : a2)) + dl;
+                const int32_t B = (b0 > b1 ? (b0 > b2 ? b0 : b2) : (b1 > b2 ? b1 : b2)) + dv;
+                const uint32_t ab = A > 0 && B > 0 ? 4 * static_cast<uint32_t>(A) * static_cast<uint32_t>(B) : 0;
+                const uint32_t h2 = hi > 0 ? static_cast<uint32_t>(hi) * static_cast<uint32_t>(hi) : 0;
+                p2 = ab < h2 ? ab : h2;
+            } else {
+                const int32_t lo = (c0 < c1 ? (c0 < c2 ? c0 : c2) : (c1 < c2 ? c1 : c2)) - ds;
+                const uint32_t p = static_cast<uint32_t>(hi > -lo ? (hi < 0 ? -hi : hi) : -lo);
+                p2 = p * p;
+            }
+            const int32_t s0 = pv[0]->s2, s1 = pv[1]->s2, s2 = pv[2]->s2;
+            const int32_t smin = s0 < s1 ? (s0 < s2 ? s0 : s2) : (s1 < s2 ? s1 : s2);  // Q14
+            const int32_t end = u.material.pow_end_d_q14 + 32;  // below 2^15 for a pow table ending within |d| < 2
+            const int32_t e2 = (end * end) >> 14;               // Q14, rounded down: raised by one below
+            const int32_t room = smin - 4 * ds - e2 - 1;        // Q14, below 2^16
+            const uint32_t m = (1u << 14) - ((static_cast<uint32_t>(chord_n) * static_cast<uint32_t>(chord_n)) >> 15) - 1;  // Q14, down
+            if (end < (1 << 15) && room > 0 && static_cast<uint32_t>(room) * m >= p2) highlight = false;
+        }
         // L' = r_k L_k / |L_0| (Q14): L_k times (r_k 2^27 / |L_0|) >> 14 (below
         // 18022 * 29311 < 2^29 before the shift, 2^15 after), then >> 13. Its
         // length at a corner is r_k |L_k| / |L_0|, within [0.9, 1.1] (1 +- eps)
@@ -363,14 +400,14 @@ struct PhongShader {
         out.il = inv(l2), out.iv = inv(e2);
         // Unit L, V (Q14) and the lighting's d at the vertex.
         const Vec3s n = in.normal;
-        int32_t lu[3], vu[3];
+        int32_t lu[3], vu[3];  // the unit L, V
         for (int j = 0; j < 3; ++j) lu[j] = (lc[j] * out.il) >> 13, vu[j] = (ec[j] * out.iv) >> 13;
         const int32_t nl = (n.x * lu[0] + n.y * lu[1] + n.z * lu[2] + (1 << 13)) >> 14;
-        const int32_t nc[3] = {n.x, n.y, n.z};
-        int32_t d[3];
-        for (int j = 0; j < 3; ++j) d[j] = ((2 * nl * nc[j]) >> 14) - lu[j] - vu[j];
-        const uint32_t d2 = u_from_d(d[0], d[1], d[2]) >> 8;  // |d|^2 / 2 as Q20 is |d|^2 as Q19: to Q11
-        out.d2 = static_cast<uint16_t>(d2 > 0xFFFF ? 0xFFFF : d2);
+        // N.V and |S|^2 (S = L + V, unit vectors, Q14) for the highlight bound.
+        const int32_t nv = (n.x * vu[0] + n.y * vu[1] + n.z * vu[2] + (1 << 13)) >> 14;
+        const uint32_t s2 = phong::length2(lu[0] + vu[0], lu[1] + vu[1], lu[2] + vu[2]) >> 14;  // below 2^16.1 (rounding)
+        out.s2 = static_cast<uint16_t>(s2 > 0xFFFF ? 0xFFFF : s2);
+        out.n_dot_v = static_cast<int16_t>(nv);
         out.n_dot_l = static_cast<int16_t>(nl);
     }
 
