@@ -306,10 +306,13 @@ struct PhongTriangle {
             const uint32_t m = (1u << 14) - ((static_cast<uint32_t>(chord_n) * static_cast<uint32_t>(chord_n)) >> 15) - 1;  // Q14, down
             if (end < (1 << 15) && room > 0 && static_cast<uint32_t>(room) * m >= p2) highlight = false;
         }
-        // L' = r_k L_k / |L_0| (Q14): L_k times (r_k 2^27 / |L_0|) >> 14 (below
-        // 18022 * 29311 < 2^29 before the shift, 2^15 after), then >> 13. Its
+        // The corner values, each the Q14 vector << 14 (the product's own
+        // fraction kept) plus half. N' = r_k N_k: below 1.1 2^28. L' = r_k L_k /
+        // |L_0|: L_k times (r_k 2^27 / |L_0|) >> 14 (below 18022 * 29311 < 2^29
+        // before the shift, 2^15 after), doubled (the product below 2^30). Its
         // length at a corner is r_k |L_k| / |L_0|, within [0.9, 1.1] (1 +- eps)
-        // (|L_k - L_0| <= the longest edge, |L_0| >= the nearest distance).
+        // (|L_k - L_0| <= the longest edge, |L_0| >= the nearest distance), so
+        // each value stays below 1.38 2^28.
         const int32_t il0 = pv[0]->il, iv0 = pv[0]->iv;
         for (int k = 0; k < 3; ++k) {
             const int32_t* n = t.attr[k];  // N (Q14) first
@@ -324,11 +327,11 @@ struct PhongTriangle {
 #endif
             int32_t* o = out.buf[k];
             for (int j = 0; j < 3; ++j) {
-                o[j] = ((n[j] * rk + (1 << 13)) >> 14) * (1 << 14) + (1 << 13);
-                o[3 + j] = ((x.l[j] * sl + (1 << 12)) >> 13) * (1 << 14) + (1 << 13);
+                o[j] = n[j] * rk + (1 << 13);
+                o[3 + j] = x.l[j] * sl * 2 + (1 << 13);
             }
             if (highlight)
-                for (int j = 0; j < 3; ++j) o[6 + j] = ((x.v[j] * sv + (1 << 12)) >> 13) * (1 << 14) + (1 << 13);
+                for (int j = 0; j < 3; ++j) o[6 + j] = x.v[j] * sv * 2 + (1 << 13);
         }
         return !highlight ? 2 : u.material.specular_behind ? 4 : 0;
     }
