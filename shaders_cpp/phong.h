@@ -271,13 +271,15 @@ struct PhongTriangle {
         // at most eps_L, eps_V (+ the vertex values' rounding: dl, dv), S by
         // ds = dl + dv, so sum mu_k N_k.L lies below A = max a_k + dl (a_k =
         // N_k.L_k), .V below B = max b_k + dv, .S within [min c_k - ds, max c_k
-        // + ds] (c_k = a_k + b_k), and |S|^2 >= min |S_k|^2 - 4 ds (|S| <= 2).
+        // + ds] (c_k = a_k + b_k), and |S|^2 >= (|S_k| - ds)^2 >= |S_k|^2 - 2 ds |S_k|
+        // >= |S_k|^2 - ds (|S_k|^2 + 1) (2 |S_k| <= |S_k|^2 + 1; the product rounded
+        // down, raised by one).
         // Where N.L <= 0 there is no specular term (unless specular_behind),
         // so where N.L > 0: 4 (N.L)(N.V) <= min(4 A+ B+, max(hi, 0)^2) / m
         // (x+ = max(x, 0)); with specular_behind max(|hi|, |lo|)^2 / m. No
         // fragment has a highlight where |S|^2 minus that exceeds the square
         // of the pow table's end plus the fragment arithmetic's 2^-9 in |d|:
-        // (min |S_k|^2 - 4 ds - e^2) m >= P, in Q14 x Q14 (every term below
+        // (min |S_k|^2 - ds (min |S_k|^2 + 1) - e^2) m >= P, in Q14 x Q14 (every term below
         // 2^32: A, B < 2^14 + 2^12 + 16, |hi|, |lo| < 2^15 + 2^13 + 32).
         bool highlight = true;
         if (QR_PHONG_UNLIT) {
@@ -302,7 +304,7 @@ struct PhongTriangle {
             const int32_t smin = s0 < s1 ? (s0 < s2 ? s0 : s2) : (s1 < s2 ? s1 : s2);  // Q14
             const int32_t end = u.material.pow_end_d_q14 + 32;  // below 2^15 for a pow table ending within |d| < 2
             const int32_t e2 = (end * end) >> 14;               // Q14, rounded down: raised by one below
-            const int32_t room = smin - 4 * ds - e2 - 1;        // Q14, below 2^16
+            const int32_t room = smin - (((smin + (1 << 14)) * ds) >> 14) - ds - e2 - 2;  // Q14, below 2^16
             const uint32_t m = (1u << 14) - ((static_cast<uint32_t>(chord_n) * static_cast<uint32_t>(chord_n)) >> 15) - 1;  // Q14, down
             if (end < (1 << 15) && room > 0 && static_cast<uint32_t>(room) * m >= p2) highlight = false;
         }

@@ -56,7 +56,8 @@ struct PhongCase {
 
 // The exact colour (8-bit levels) at a point with barycentrics (l0, l1, l2)
 // of corners with unit normals n, positions p and depths w.
-double exact_level(const PhongCase& c, const Dvec n[3], const Dvec p[3], const double w[3], const double l[3]) {
+double exact_level(const PhongCase& c, const Dvec n[3], const Dvec p[3], const double w[3], const double l[3],
+                   double* specular = nullptr) {
     // Perspective-correct: weights l_k / w_k.
     double q[3], s = 0;
     for (int k = 0; k < 3; ++k) s += q[k] = l[k] / w[k];
@@ -72,6 +73,7 @@ double exact_level(const PhongCase& c, const Dvec n[3], const Dvec p[3], const d
         const Dvec R = (2 * nl) * Nu - L;
         const double rv = dot(R, V);
         I += c.ks * std::pow(std::max(rv, 0.0), c.pow.exponent);
+        if (specular) *specular = c.ks * std::pow(std::max(rv, 0.0), c.pow.exponent) * 255;
     }
     return I * 255;
 }
@@ -84,6 +86,7 @@ double exact_level(const PhongCase& c, const Dvec n[3], const Dvec p[3], const d
 // truncation, and how many triangles each program drew.
 struct Worst {
     double level = 0;
+    double unlit_specular = 0;  // the largest exact specular term (levels) at a fragment of Frag<2> or <3>
     long fragments = 0, off = 0;  // off: fragments whose rounded level differs
     long triangles[4] = {0, 0, 0, 0};
 };
@@ -156,7 +159,9 @@ Worst fast_programs_error(double shininess, double tilt, int count, uint32_t see
             got = rgb[0];  // truncated levels of (value + 1/2): the rounded level
             // Screen barycentrics l are what the rasterizer steps; the
             // perspective-correct point has weights l_k / w_k.
-            const double e = std::fabs(got - std::round(exact_level(c, n, p, w, l)));
+            double spec = 0;
+            const double e = std::fabs(got - std::round(exact_level(c, n, p, w, l, &spec)));
+            if (variant != 0) out.unlit_specular = std::max(out.unlit_specular, spec);
             out.level = std::max(out.level, e);
             ++out.fragments;
             out.off += e > 0;
@@ -172,12 +177,18 @@ Worst fast_programs_error(double shininess, double tilt, int count, uint32_t see
 // here at s = 100).
 TEST(PhongFast, WithinOneLevelOfTheSeedModel) {
     const Worst w = fast_programs_error(100, 0.15, 20000, 1);
-    std::printf("worst %.0f level, %.3f%% of %ld fragments off by one; triangles by program: %ld %ld %ld %ld\n", w.level,
-                100.0 * w.off / w.fragments, w.fragments, w.triangles[0], w.triangles[1], w.triangles[2], w.triangles[3]);
+    std::printf("worst %.0f level, %.3f%% of %ld fragments off by one; triangles by program: %ld %ld %ld %ld; "
+                "largest exact specular term in the unlit programs %.2g level\n", w.level,
+                100.0 * w.off / w.fragments, w.fragments, w.triangles[0], w.triangles[1], w.triangles[2], w.triangles[3],
+                w.unlit_specular);
     EXPECT_LE(w.level, 1.0);
     EXPECT_LE(w.off, w.fragments / 100);
     EXPECT_GT(w.triangles[0], 1000);  // the cases reached the full program
     EXPECT_GT(w.triangles[2] + w.triangles[3], 100);  // and the unlit ones
+    // The unlit programs' bound (phong.h, PhongTriangle::fast): no fragment of
+    // theirs is nearer the highlight than the pow table's end, where the
+    // table's x^s is 0 (below half a Q16 unit: 255 Ks 2^-17 < 0.001 level).
+    EXPECT_LT(w.unlit_specular, 0.001);
 }
 
 }  // namespace
