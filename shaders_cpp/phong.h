@@ -41,11 +41,11 @@ namespace qr {
 namespace phong {
 
 // The seed of 1/|x| for one Newton step, |x|^2 = q / 2^28 (x in Q14) in
-// [0, 2): entry i covers q in [i, i + 1) 2^21, ln = 2^14 / sqrt(q_c / 2^28)
-// at its centre q_c = (i + 1/2) 2^21 (saturated to 16 bits below i = 8, an
-// entry no program reads), sq = ln^2 >> 16.
+// [0, 2): entry i covers q in [i, i + 1) 2^21 and holds ln << 16 | sq, ln =
+// 2^14 / sqrt(q_c / 2^28) at its centre q_c = (i + 1/2) 2^21 (saturated to 16
+// bits below i = 8, entries no program reads) and sq = ln^2 >> 16: one load.
 struct LengthSeeds {
-    uint16_t ln[256], sq[256];
+    uint32_t e[256];
 };
 constexpr uint32_t isqrt32(uint64_t n) {
     uint64_t lo = 0, hi = 1ull << 32;
@@ -59,9 +59,9 @@ constexpr LengthSeeds make_length_seeds() {
     LengthSeeds t{};
     for (uint64_t i = 0; i < 256; ++i) {
         // 2^14 / sqrt((i + 1/2) / 128) = sqrt(2^42 / (64 (2 i + 1)))
-        const uint32_t ln = isqrt32((1ull << 42) / (64 * (2 * i + 1)));
-        t.ln[i] = static_cast<uint16_t>(ln > 0xFFFF ? 0xFFFF : ln);
-        t.sq[i] = static_cast<uint16_t>((static_cast<uint64_t>(t.ln[i]) * t.ln[i]) >> 16);
+        uint32_t ln = isqrt32((1ull << 42) / (64 * (2 * i + 1)));
+        ln = ln > 0xFFFF ? 0xFFFF : ln;
+        t.e[i] = ln << 16 | static_cast<uint32_t>((static_cast<uint64_t>(ln) * ln) >> 16);
     }
     return t;
 }
@@ -73,16 +73,16 @@ inline uint32_t length2(int32_t x, int32_t y, int32_t z) {
 }
 
 // 2^28 / |x| (1/|x| as Q14 for x in Q14) from q = |x|^2 (Q28) with |x| in
-// [0.52, 1.4]: the table's seed (relative error e <= 2^-9 / (|x|^2) <= 0.73 %)
-// and one Newton step y (3 - q y^2) / 2, which leaves 1.5 e^2 + 2^-14
-// (arithmetic) = 2^-13.6 at |x| = 0.52, 2^-14.9 from |x| = 0.65. Every
-// operand stays below 2^31: nn16 < 2^15, sq < 2^14, ln, f < 2^15.
+// [0.52, 1.38] (q < 2^29: the entry q >> 21 is inside the table): the table's
+// seed (relative error e <= 2^-9 / |x|^2 <= 0.73 %) and one Newton step y (3 -
+// q y^2) / 2, which leaves 1.5 e^2 + 2^-14 (arithmetic) = 2^-13.6 at |x| =
+// 0.52, 2^-14.9 from |x| = 0.65. Every operand stays below 2^31: nn16 < 2^15,
+// sq < 2^14, ln, f < 2^15.
 inline int32_t inv_length(uint32_t q) {
-    const int32_t nn16 = static_cast<int32_t>(q >> 14);     // |x|^2 as Q14, below 2^15
-    const uint32_t i = static_cast<uint8_t>(nn16 >> 7);    // < 2^8 for |x|^2 < 2 (the cast: never out of the table)
-    const int32_t ln0 = kLengthSeeds.ln[i], sq0 = kLengthSeeds.sq[i];
-    const int32_t t = nn16 * sq0;                           // q y^2 2^26
-    return (ln0 * (((3 << 26) - t) >> 12)) >> 15;
+    const uint32_t e = kLengthSeeds.e[q >> 21];
+    const int32_t nn16 = static_cast<int32_t>(q >> 14);  // |x|^2 as Q14, below 2^15
+    const int32_t t = nn16 * static_cast<int32_t>(e & 0xFFFF);  // q y^2 2^26
+    return (static_cast<int32_t>(e >> 16) * (((3 << 26) - t) >> 12)) >> 15;
 }
 
 // What the vertex program leaves: L and V scaled by the frame's shifts

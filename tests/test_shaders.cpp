@@ -86,7 +86,8 @@ double exact_level(const PhongCase& c, const Dvec n[3], const Dvec p[3], const d
 // truncation, and how many triangles each program drew.
 struct Worst {
     double level = 0;
-    double unlit_specular = 0;  // the largest exact specular term (levels) at a fragment of Frag<2> or <3>
+    double unlit_specular = 0;
+    uint32_t q_min = ~0u, q_max = 0;  // the fast programs' |x|^2 (Q28) of N', L', V' at the fragments  // the largest exact specular term (levels) at a fragment of Frag<2> or <3>
     long fragments = 0, off = 0;  // off: fragments whose rounded level differs
     long triangles[4] = {0, 0, 0, 0};
 };
@@ -147,6 +148,12 @@ Worst fast_programs_error(double shininess, double tilt, int count, uint32_t see
             const int nv = variant == 0 ? qr::PhongFrag<0>::kVaryings : variant == 2 ? qr::PhongFrag<2>::kVaryings : 0;
             for (int j = 0; j < nv; ++j)
                 v[j] = uint32_t(int64_t(std::llround(l[0] * corners.v[0][j] + l[1] * corners.v[1][j] + l[2] * corners.v[2][j])));
+            // The seed table's range (phong::inv_length): each vector's |x|^2
+            // (x = value >> 14, Q14) within [0.27, 2) 2^28.
+            for (int g = 0; g < nv / 3; ++g) {
+                const uint32_t q = qr::phong::length2(int32_t(v[3 * g]) >> 14, int32_t(v[3 * g + 1]) >> 14, int32_t(v[3 * g + 2]) >> 14);
+                out.q_min = std::min(out.q_min, q), out.q_max = std::max(out.q_max, q);
+            }
             int32_t rgb[3];
             double got;
             if (variant == 0) {
@@ -189,6 +196,9 @@ TEST(PhongFast, WithinOneLevelOfTheSeedModel) {
     // theirs is nearer the highlight than the pow table's end, where the
     // table's x^s is 0 (below half a Q16 unit: 255 Ks 2^-17 < 0.001 level).
     EXPECT_LT(w.unlit_specular, 0.001);
+    std::printf("|x|^2 of the fast programs' vectors in [%.3f, %.3f]\n", w.q_min / 268435456.0, w.q_max / 268435456.0);
+    EXPECT_GE(w.q_min, uint32_t(0.27 * (1 << 28)));
+    EXPECT_LT(w.q_max, 1u << 29);
 }
 
 }  // namespace
