@@ -180,7 +180,7 @@ Worst fast_programs_error(double shininess, double tilt, int count, uint32_t see
 // Stated bound for the fast programs: at most one level from the exactly
 // rounded seed model, and that only where the exact value lies within the
 // arithmetic's error (2^-14 quantisation of N, L, V, the Newton lengths, the
-// pow table) of a rounding boundary: under 1 % of fragments (0.5 % measured
+// pow table) of a rounding boundary: under 1 % of fragments (0.55 % measured
 // here at s = 100).
 TEST(PhongFast, WithinOneLevelOfTheSeedModel) {
     const Worst w = fast_programs_error(100, 0.15, 20000, 1);
