@@ -248,9 +248,14 @@ struct PhongTriangle {
         const int32_t cos_max = (pv[0]->n_dot_l > pv[1]->n_dot_l ? pv[0]->n_dot_l : pv[1]->n_dot_l) > pv[2]->n_dot_l
                                     ? (pv[0]->n_dot_l > pv[1]->n_dot_l ? pv[0]->n_dot_l : pv[1]->n_dot_l)
                                     : pv[2]->n_dot_l;
-        // N.L = N^.L^ moves by at most |dN| + |dL|: below 0 everywhere -> ambient
-        // only (unless a light behind the surface still lights the specular).
-        if (QR_PHONG_UNLIT && !u.material.specular_behind && cos_max + chord_n + el + 32 < 0) return 3;
+        // Facing away from the light: N = sum mu_k N_k (mu_k >= 0; its length
+        // does not change the sign) has N.L = sum mu_k N_k.L <= max N_k.L_k +
+        // eps_L (L moves by at most eps from a corner's), so where that (plus
+        // 16 for the vertex values' rounding, 32 for the fragment arithmetic)
+        // is below 0, N^.L^ < 0 at every fragment: ambient only (unless a
+        // light behind the surface still lights the specular). The normals'
+        // spread does not enter.
+        if (QR_PHONG_UNLIT && !u.material.specular_behind && cos_max + el + 48 < 0) return 3;
         int32_t r[3], rmin = 1 << 14, rmax = 1 << 14;
         r[0] = 1 << 14;
         for (int k = 1; k < 3; ++k) {
