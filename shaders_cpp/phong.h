@@ -210,6 +210,16 @@ struct PhongFrag<1> {
     }
 };
 
+// N (Q1.14), L = posLum - P and V = eye - P (LU) of mesh vertex `index`.
+inline const int32_t* attributes_of(const Uniforms& u, uint16_t index, int32_t out[9]) {
+    const Vec3s n = u.mesh->normals[index];
+    const Vec3i p = position_lu(u.mesh->positions[index]);
+    const Vec3i l = sub(u.light_in_object, p), e = sub(u.eye_in_object, p);
+    const int32_t a[9] = {n.x, n.y, n.z, l.x, l.y, l.z, e.x, e.y, e.z};
+    for (int j = 0; j < 9; ++j) out[j] = a[j];
+    return out;
+}
+
 struct PhongTriangle {
     PhongFrag<0>::Const c0;
     PhongFrag<1>::Const c1;
@@ -236,7 +246,7 @@ struct PhongTriangle {
             const int variant = fast(u, t, pv, out);
             if (variant >= 0) return variant;
         }
-        return exact(t, out);
+        return exact(u, t, out);
     }
 
     // The fast programs (Frag<0>, <2>, <3>), or -1 where they do not apply.
@@ -322,7 +332,10 @@ struct PhongTriangle {
         // each value stays below 1.38 2^28.
         const int32_t il0 = pv[0]->il, iv0 = pv[0]->iv;
         for (int k = 0; k < 3; ++k) {
-            const int32_t* n = t.attr[k];  // N (Q14) first
+            // N (Q14): the corner's attributes, or for a mesh corner without (lazy) its mesh normal.
+            const Vec3s nk = t.attr[k] ? Vec3s{} : u.mesh->normals[t.index[k]];
+            const int32_t nm[3] = {nk.x, nk.y, nk.z};
+            const int32_t* n = t.attr[k] ? t.attr[k] : nm;
             const phong::Vertex& x = *pv[k];
             const int32_t rk = r[k];
 #if QR_PHONG_LV_PER_VERTEX
@@ -346,10 +359,11 @@ struct PhongTriangle {
     // Exact: weights r_k = w_0 / w_k as 1 / w_k with one exponent, each
     // group scaled to a largest component in [2^19, 2^20), values with 8
     // guard bits (PrecisePlane).
-    static int exact(const TriangleIn& t, Corners& out) {
+    static int exact(const Uniforms& u, const TriangleIn& t, Corners& out) {
         int64_t g[3][9];
         for (int k = 0; k < 3; ++k) {
-            const int32_t* a = t.attr[k];
+            int32_t mesh_attr[9];  // a mesh corner's N, L, V (PhongShader::kLazyAttributes)
+            const int32_t* a = t.attr[k] ? t.attr[k] : attributes_of(u, t.index[k], mesh_attr);
             for (int j = 0; j < 9; ++j) g[k][j] = static_cast<int64_t>(a[j]) * static_cast<int64_t>(t.rw[k] >> 8);
         }
         // Align the corners' exponents (rw_shift differ by at most a few).
@@ -424,13 +438,11 @@ struct PhongShader {
     // N (Q1.14), L = posLum - P and V = eye - P (LU), per mesh vertex: what the
     // clipper interpolates and the exact program starts from.
     static constexpr int kAttributes = 9;
+    // Computed by PhongTriangle only where a program needs them (the exact
+    // one): the fast programs read N from the mesh and L, V from the vertex data.
+    static constexpr bool kLazyAttributes = true;
     static const int32_t* attributes(const Uniforms& u, uint16_t index, const VertexData&, int32_t out[]) {
-        const Vec3s n = u.mesh->normals[index];
-        const Vec3i p = position_lu(u.mesh->positions[index]);
-        const Vec3i l = sub(u.light_in_object, p), e = sub(u.eye_in_object, p);
-        const int32_t a[9] = {n.x, n.y, n.z, l.x, l.y, l.z, e.x, e.y, e.z};
-        for (int j = 0; j < 9; ++j) out[j] = a[j];
-        return out;
+        return attributes_of(u, index, out);
     }
 };
 

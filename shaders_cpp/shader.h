@@ -5,6 +5,7 @@
 //   static void vertex(const Uniforms&, const VertexIn&, VertexData&);
 //   static constexpr int kAttributes;   // int32 values per vertex, affine in P
 //   static void attributes(const Uniforms&, uint16_t index, const VertexData&, int32_t out[]);
+//   static constexpr bool kLazyAttributes;  // optional: TriangleIn::attr left null for mesh corners
 //   struct Triangle { int setup(const Uniforms&, const TriangleIn&, Corners&); };
 //       // per triangle: the varyings' values at the three corners (in the
 //       // units the fragment program steps them in) and which fragment
@@ -82,7 +83,10 @@ constexpr int kMaxAttributes = 9;
 // winding: each corner's attributes (what the shader's `attributes` gave for
 // a mesh vertex, or the clipper's interpolation of them) and its depth.
 struct TriangleIn {
+    // Null for a mesh corner when the shader has kLazyAttributes (it calls
+    // its own attributes from index[k] where a program needs them).
     const int32_t* attr[3];
+    uint16_t index[3];  // the corners' mesh vertices (mesh corners only)
     int32_t w[3];     // camera-space depth, CU
     uint32_t rw[3];   // 1/w = rw 2^-rw_shift (mantissa in [2^31, 2^32))
     int rw_shift[3];

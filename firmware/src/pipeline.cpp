@@ -24,6 +24,16 @@ using vertex::Record;
 template <int V>
 struct Int {};
 
+// Shader::kLazyAttributes, false where it is not declared.
+template <class S, class = void>
+struct LazyAttributes {
+    static constexpr bool value = false;
+};
+template <class S>
+struct LazyAttributes<S, decltype(void(S::kLazyAttributes))> {
+    static constexpr bool value = S::kLazyAttributes;
+};
+
 template <class Shader>
 struct FrameJob {
     using S = Slot<Shader>;
@@ -129,7 +139,8 @@ struct FrameJob {
         for (int k = 0; k < 3; ++k) {
             if (!cache) light(idx[k], *v[k]);
             else light_copy(idx[k], *v[k]);
-            attr[k] = Shader::attributes(u, idx[k], v[k]->data(), buf[k]);
+            if constexpr (LazyAttributes<Shader>::value) attr[k] = nullptr, (void)buf;
+            else attr[k] = Shader::attributes(u, idx[k], v[k]->data(), buf[k]);
         }
         QR_PROFILE(kStageSetup);
         const int order[3] = {0, swapped ? 2 : 1, swapped ? 1 : 2};
@@ -137,6 +148,7 @@ struct FrameJob {
         for (int k = 0; k < 3; ++k) {
             const Record& r = v[order[k]]->r;
             t.attr[k] = attr[order[k]];
+            t.index[k] = idx[order[k]];
             t.w[k] = r.w;
             t.rw[k] = r.rw;
             t.rw_shift[k] = vertex::rw_shift(r);
@@ -272,6 +284,7 @@ struct FrameJob {
             TriangleIn t;
             for (int j = 0; j < 3; ++j) {
                 t.attr[j] = p[order[j]].varying;
+                t.index[j] = 0;  // not a mesh corner: its attributes are the clipper's
                 t.w[j] = r[order[j]].w;
                 t.rw[j] = r[order[j]].rw;
                 t.rw_shift[j] = vertex::rw_shift(r[order[j]]);

@@ -118,6 +118,16 @@ uint32_t run_spans(const SpanStart* __restrict sp, int count, const Bary& bary, 
     const intptr_t colour_from_depth = reinterpret_cast<uint8_t*>(t.color) - reinterpret_cast<uint8_t*>(t.depth);
     uint32_t hidden = 0;
     const Bary& b = bary;
+    // A program without varyings (a flat colour) and a store that ignores x, y:
+    // the pixel once for the triangle.
+    constexpr bool kFlat = N == 0 && sizeof(pixel_t) == sizeof(depth_t) && QR_PIXEL_FORMAT != QR_FMT_GRAY4;
+    [[maybe_unused]] pixel_t flat{};
+    if constexpr (kFlat) {
+        int32_t rgb[3];
+        const uint32_t none[1] = {0};
+        Frag::shade(u, k, none, rgb);
+        flat = store(rgb, 0, 0);
+    }
     for (; count > 0; --count, ++sp) {
         const int32_t y = sp->y, x0 = sp->x0, x1 = sp->x1;
         fragments += static_cast<uint32_t>(x1 - x0 + 1);
@@ -132,14 +142,18 @@ uint32_t run_spans(const SpanStart* __restrict sp, int count, const Bary& bary, 
             const uint32_t zz = z >> kDepthStep;
             if (zz < *zb) {
                 *zb = static_cast<depth_t>(zz);
-                int32_t rgb[3];
-                Frag::shade(u, k, v, rgb);
-                if constexpr (sizeof(pixel_t) == sizeof(depth_t) && QR_PIXEL_FORMAT != QR_FMT_GRAY4) {
-                    // The colour plane at the depth pointer's offset: one pointer steps both.
-                    *reinterpret_cast<pixel_t*>(reinterpret_cast<uint8_t*>(zb) + colour_from_depth) = store(rgb, 0, 0);
+                if constexpr (kFlat) {
+                    *reinterpret_cast<pixel_t*>(reinterpret_cast<uint8_t*>(zb) + colour_from_depth) = flat;
                 } else {
-                    const int x = static_cast<int>(zb - row);
-                    t.color[(y - t.row0) * width + x] = store(rgb, x, y);
+                    int32_t rgb[3];
+                    Frag::shade(u, k, v, rgb);
+                    if constexpr (sizeof(pixel_t) == sizeof(depth_t) && QR_PIXEL_FORMAT != QR_FMT_GRAY4) {
+                        // The colour plane at the depth pointer's offset: one pointer steps both.
+                        *reinterpret_cast<pixel_t*>(reinterpret_cast<uint8_t*>(zb) + colour_from_depth) = store(rgb, 0, 0);
+                    } else {
+                        const int x = static_cast<int>(zb - row);
+                        t.color[(y - t.row0) * width + x] = store(rgb, x, y);
+                    }
                 }
             } else {
                 ++hidden;
