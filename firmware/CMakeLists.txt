@@ -9,6 +9,13 @@ target_compile_options(qraster_core PRIVATE ${QR_CORE_FLAGS})
 if(QR_EXTRA_DEFINES)
   target_compile_definitions(qraster_core PUBLIC ${QR_EXTRA_DEFINES})
 endif()
+# Scene limits (config.h: QR_MAX_OBJECTS, QR_MAX_FRAMES): the boards keep the
+# small defaults, every other build (host tools, tests, fuzzers, Linux panel
+# programs) draws scenes of up to 255 objects. Not a QR_EXTRA_DEFINES sweep
+# switch: the limits change no arithmetic, only which scenes are accepted.
+if(NOT QR_BARE_METAL)
+  target_compile_definitions(qraster_core PUBLIC QR_LARGE_SCENES=1)
+endif()
 
 # The pipeline, once per framebuffer format (QR_PIXEL_FORMAT at compile time;
 # each format lives in its own inline namespace, so the host links all three).

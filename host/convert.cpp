@@ -356,17 +356,17 @@ std::unique_ptr<ConvertedScene> convert_scene(const Scene& s) {
         fail("nodes", std::to_string(order.size()) + " frames needed, the core holds " + std::to_string(kMaxFrames));
     out->frame_of_node.assign(s.nodes.size(), -1);
     for (size_t k = 0; k < order.size(); ++k) out->frame_of_node[order[k]] = static_cast<int>(k);
-    f.frame_count = static_cast<uint8_t>(order.size());
+    f.frame_count = static_cast<uint16_t>(order.size());
     for (size_t k = 0; k < order.size(); ++k) {
         const Node& n = s.nodes[order[k]];
-        f.frames[k].parent = static_cast<int8_t>(n.parent >= 0 ? out->frame_of_node[n.parent] : -1);
+        f.frames[k].parent = static_cast<int16_t>(n.parent >= 0 ? out->frame_of_node[n.parent] : -1);
         try {
             f.frames[k].to_parent = to_fixed_transform(n.rotation, n.translation, frac);
         } catch (const ConvertError& e) {
             fail(node_name(s, order[k]), e.what());
         }
     }
-    f.camera_frame = static_cast<int8_t>(out->frame_of_node[s.camera.node]);
+    f.camera_frame = static_cast<int16_t>(out->frame_of_node[s.camera.node]);
     // A directional light: a point light 2^28 LU from the objects along the
     // direction it comes from, in a frame of its own at the root. L then
     // turns by at most (scene radius) / (2^28 LU) across the scene (5e-5 rad
@@ -389,9 +389,9 @@ std::unique_ptr<ConvertedScene> convert_scene(const Scene& s) {
         } catch (const ConvertError& e) {
             fail(node_name(s, s.light.node), e.what());
         }
-        f.light_frame = static_cast<int8_t>(k);
+        f.light_frame = static_cast<int16_t>(k);
     } else {
-        f.light_frame = static_cast<int8_t>(out->frame_of_node[s.light.node]);
+        f.light_frame = static_cast<int16_t>(out->frame_of_node[s.light.node]);
     }
     out->posed_frame = out->frame_of_node[posed_node(s)];
 
@@ -419,11 +419,17 @@ std::unique_ptr<ConvertedScene> convert_scene(const Scene& s) {
             fm.clusters = cm.clusters.data();
             fm.cluster_count = static_cast<uint16_t>(cm.clusters.size());
         }
-        fm.frame = static_cast<int8_t>(out->frame_of_node[objs[k].node]);
+        fm.frame = static_cast<int16_t>(out->frame_of_node[objs[k].node]);
         fm.first_record = first_record;
         first_record += fm.vertex_count;
         triangles += fm.triangle_count;
     }
+    // The frame state numbers every object's clusters together in uint16.
+    uint32_t entries = 0;
+    for (const FixedMesh& fm : out->fixed_meshes) entries += fm.clusters ? fm.cluster_count : 1u;
+    if (entries > 65535)
+        fail("scene", std::to_string(entries) + " clusters in " + std::to_string(count) +
+                          " objects: the core holds 65535 in all");
     f.meshes = out->fixed_meshes.data();
     f.mesh_count = static_cast<uint8_t>(count);
     f.vertex_count = first_record;

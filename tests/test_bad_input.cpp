@@ -360,10 +360,22 @@ Scene grid_scene(uint32_t vertices) {
 TEST(BadConvert, MoreObjectsThanTheCoreDrawsRefusedWithTheLimit) {
     Scene s = grid_scene(257);
     for (int k = 0; k < qr::kMaxMeshes; ++k) s.more.push_back(qr::host::Object{s.mesh_node, s.mesh, s.material});
-    EXPECT_EQ(convert_error(s), "scene: " + std::to_string(qr::kMaxMeshes + 1) + " objects (" +
-                                    std::to_string(qr::kMaxMeshes + 1) +
-                                    " mesh nodes, in batches of 65535 vertices): the core draws at most " +
-                                    std::to_string(qr::kMaxMeshes));
+    static_assert(qr::kMaxMeshes == 255, "the host build draws up to 255 objects (config.h: QR_MAX_OBJECTS)");
+    EXPECT_EQ(convert_error(s), "scene: 256 objects (256 mesh nodes, in batches of 65535 vertices): the core draws at most 255");
+    s.more.pop_back();
+    EXPECT_EQ(convert_error(s), "(converted without error)");
+}
+
+// The frame state numbers every object's clusters together in uint16: a
+// 250 x 250 grid (125,000 triangles, 3,907 clusters) drawn by 17 nodes is
+// refused, by 16 converted (the arrays are shared: converted once).
+TEST(BadConvert, MoreClustersInAllObjectsThanTheFrameStateNumbersRefused) {
+    Scene s = qr::test::plane_scene(64);
+    s.mesh = qr::test::jittered_grid(250, 250, 30, 0.1, 3);
+    const auto one = qr::host::convert_scene(s);
+    ASSERT_EQ(one->fixed.meshes[0].cluster_count, 3907);
+    for (int k = 1; k < 17; ++k) s.more.push_back(qr::host::Object{s.mesh_node, s.mesh, s.material});
+    EXPECT_EQ(convert_error(s), "scene: 66419 clusters in 17 objects: the core holds 65535 in all");
     s.more.pop_back();
     EXPECT_EQ(convert_error(s), "(converted without error)");
 }

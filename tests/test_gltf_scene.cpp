@@ -395,8 +395,13 @@ TEST_F(GltfScene, MoreMeshNodesThanTheCoreDrawsAreRefused) {
     }
     g.doc["nodes"][0]["children"] = children;
     const std::string path = g.write(file("x.gltf"));
-    EXPECT_EQ(load_error(path), path + ": scenes[0]: " + std::to_string(qr::kMaxMeshes + 1) +
-                                    " mesh nodes: the core draws at most " + std::to_string(qr::kMaxMeshes) + " objects");
+    // The host build's limit (config.h: QR_MAX_OBJECTS under QR_LARGE_SCENES), one past it.
+    static_assert(qr::kMaxMeshes == 255, "the host build draws up to 255 objects");
+    EXPECT_EQ(load_error(path), path + ": scenes[0]: 256 mesh nodes: the core draws at most 255 objects");
+    // At the limit, every one is loaded.
+    g.doc["nodes"][0]["children"].erase(g.doc["nodes"][0]["children"].size() - 1);
+    const qr::host::Scene s = qr::host::load_gltf_scene(g.write(file("y.gltf")));
+    EXPECT_EQ(s.more.size(), 254u);
 }
 
 TEST_F(GltfScene, ImagesAndTexturesIgnoredAndNeverRead) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -438,6 +439,107 @@ TEST_F(Instances, AMeshTwoNodesInstanceIsReadOnceItsNoticesSaidOnce) {
     ASSERT_EQ(rc.exit_code, 0) << rc.err;
     EXPECT_EQ(qr::test::read_all(file("i.raw")), qr::test::read_all(file("c.raw")));
     EXPECT_EQ(r.out.substr(r.out.find(':')), rc.out.substr(rc.out.find(':')));  // the same triangles drawn and pixels shaded
+}
+
+}  // namespace
+
+namespace {
+
+// Many objects (issue 12: 2CylinderEngine's 67 mesh nodes, M4A1's 77): 40
+// squares, each its own mesh node with its own material, in 5 rows of 8 under
+// row nodes of their own, each turned about Y by its own angle. 48 frames
+// (the root, the rows, the squares, the camera, the lamp): more than a
+// board's core holds (8 objects, 16 frames), within the host's (255, 1024).
+constexpr int kRows = 5, kColumns = 8;
+qr::test::Gltf many_squares() {
+    using qr::test::Gltf;
+    using json = nlohmann::json;
+    Gltf g;
+    const int pos = g.vec3({-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0});
+    const int idx = g.indices<uint16_t>({0, 1, 2, 0, 2, 3}, qr::test::kUShort);
+    g.doc["materials"] = json::array();
+    const int first_square = 1 + kRows, camera = first_square + kRows * kColumns;
+    json rows = json::array();
+    for (int r = 0; r < kRows; ++r) rows.push_back(1 + r);
+    g.node({{"name", "scene"}, {"children", rows}});
+    for (int r = 0; r < kRows; ++r) {
+        json squares = json::array();
+        for (int c = 0; c < kColumns; ++c) squares.push_back(first_square + r * kColumns + c);
+        g.node({{"name", "row" + std::to_string(r)}, {"translation", {0, 3.0 * (r - 2), 0}}, {"children", squares}});
+    }
+    for (int r = 0; r < kRows; ++r)
+        for (int c = 0; c < kColumns; ++c) {
+            const int k = r * kColumns + c;
+            g.doc["materials"].push_back({{"pbrMetallicRoughness",
+                                           {{"baseColorFactor", {0.3 + 0.6 * c / (kColumns - 1), 0.3 + 0.6 * r / (kRows - 1), 0.5, 1}}}}});
+            nlohmann::json prim = qr::test::primitive(pos, idx);
+            prim["material"] = k;
+            g.mesh(json::array({prim}), "square" + std::to_string(k));
+            const double a = (c - 3.5) * 0.12;  // radians about Y
+            g.node({{"name", "square" + std::to_string(k)},
+                    {"mesh", k},
+                    {"translation", {3.0 * (c - 3.5), 0, 0}},
+                    {"rotation", {0, std::sin(a / 2), 0, std::cos(a / 2)}}});
+        }
+    g.doc["cameras"] = json::array({json{{"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.1}}}}});
+    g.light({{"type", "point"}, {"intensity", 1}});
+    g.doc["nodes"][0]["children"].push_back(camera);
+    g.doc["nodes"][0]["children"].push_back(camera + 1);
+    g.node({{"name", "camera"}, {"camera", 0}, {"translation", {0, 0, 40}}});
+    g.node({{"name", "lamp"}, {"translation", {4, 8, 30}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+    return g;
+}
+
+class ManyObjects : public qr::test::TestDir {
+protected:
+    ManyObjects() : TestDir("qr_many_") {}
+};
+
+TEST_F(ManyObjects, FortyMeshNodesAreEveryOneDrawnWithinOneLevel) {
+    const std::string path = many_squares().write(file("many.gltf"));
+    const Scene s = load_gltf_scene(path);
+    ASSERT_EQ(s.more.size(), size_t{kRows * kColumns - 1});
+    const auto c = convert_scene(s);
+    ASSERT_EQ(c->fixed.mesh_count, kRows * kColumns);
+    EXPECT_EQ(c->fixed.frame_count, 1 + kRows + kRows * kColumns + 2);
+    EXPECT_EQ(c->fixed.triangle_count, 2u * kRows * kColumns);
+    for (Mode mode : {Mode::diffuse, Mode::gouraud, Mode::phong}) {
+        SimFrame f;
+        const ErrorStats e = against_reference(s, mode, 240, &f);
+        SCOPED_TRACE(std::string(mode_name(mode)) + " " + format_stats(e));
+        EXPECT_LE(e.max_abs, 1);
+        EXPECT_LE(e.mean_abs, 0.05);
+        EXPECT_LE(e.only_test + e.only_ref, kRows * kColumns);
+        // Each object alone (the others left out) covers its own pixels, and
+        // the whole scene's frame has those pixels, bit for bit: every one
+        // of the 40 is drawn (the squares do not overlap on screen).
+        long alone_total = 0;
+        for (int k = 0; k < kRows * kColumns; ++k) {
+            Scene a = s;
+            if (k > 0) {
+                a.mesh_node = s.more[k - 1].node, a.mesh = s.more[k - 1].mesh, a.material = s.more[k - 1].material;
+            }
+            a.more.clear();
+            const SimFrame o = simulate(*convert_scene(a), shading_of(mode), PixelFormat::rgb888, 240, 240);
+            long covered = 0, differ = 0;
+            for (size_t i = 0; i < o.covered.size(); ++i) {
+                if (!o.covered[i]) continue;
+                ++covered;
+                differ += !f.covered[i] || !std::equal(&o.rgb888[3 * i], &o.rgb888[3 * i + 3], &f.rgb888[3 * i]);
+            }
+            EXPECT_GT(covered, 100) << "object " << k;
+            EXPECT_EQ(differ, 0) << "object " << k;
+            alone_total += covered;
+        }
+        EXPECT_EQ(alone_total, std::count(f.covered.begin(), f.covered.end(), 1));
+    }
+    // The CLI draws the same scene (exit 0, every triangle).
+    const qr::test::CliRun r =
+        qr::test::run_cli(dir, {"render", path, "--mode", "phong", "--out", file("many.png").string()});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(file("many.png")));
+    EXPECT_NE(r.err.find("drawing 40 mesh nodes"), std::string::npos) << r.err;
+    EXPECT_NE(r.out.find("phong 240x240, 80 triangles drawn"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -299,7 +299,7 @@ TEST_F(Resources, DeepChainRefusedInLinearTime) {
     g.doc["nodes"] = json::array();
     for (int i = 0; i + 1 < n; ++i) g.node({{"name", "n" + std::to_string(i)}, {"children", {i + 1}}});
     g.node({{"name", "tri"}, {"mesh", 0}});
-    expect_every_command(g.write_embedded(file("chain.gltf")), "nodes: 3002 frames needed, the core holds 16");
+    expect_every_command(g.write_embedded(file("chain.gltf")), "nodes: 3002 frames needed, the core holds 1024");
 }
 
 // One root with 80,000 empty children (quadratic before: 200,000 took 23 s)

@@ -308,6 +308,7 @@ elseif(QR_BOARD STREQUAL "microbit")
   add_test(NAME firmware.microbit.over_budget_rejected
     COMMAND ${CMAKE_COMMAND} "-DCMD=${CMAKE_COMMAND};--build;${CMAKE_BINARY_DIR};--target;qraster_microbit_over_budget"
             "-DEXPECT=region .RAM. overflowed by [0-9]+ bytes" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
+  set_tests_properties(firmware.microbit.over_budget_rejected PROPERTIES RESOURCE_LOCK qr_build_tree)
 elseif(QR_BOARD STREQUAL "rp2040-pico")
   # --- Raspberry Pi Pico + Pico-LCD-1.3: ST7789 over SPI1 + DMA, under rp2040js -
   if(NOT QR_PIPELINE_FORMATS STREQUAL "RGB565")
@@ -386,6 +387,42 @@ elseif(QR_BOARD STREQUAL "rp2040-pico")
 else()
   message(FATAL_ERROR "QR_BOARD='${QR_BOARD}': expected mps2-an385, lm3s6965evb, microbit or rp2040-pico")
 endif()
+
+# (f) Scene limits: scene_to_c runs in the host build, whose core draws up to
+# 255 objects in 1024 frames; a board's core holds 8 and 16 (config.h:
+# QR_MAX_OBJECTS, QR_MAX_FRAMES). A scene beyond the board's fails to compile
+# with one line naming the scene and the limit; one at the limits compiles.
+# Generated scenes of squares (tools/scenes/squares.py COUNT DEPTH).
+function(qr_limits_scene name count depth)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/limits_${name})
+  file(MAKE_DIRECTORY ${dir})
+  add_custom_command(OUTPUT ${dir}/${name}.gltf
+    COMMAND ${QR_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/scenes/squares.py ${dir}/${name}.gltf ${count} ${depth}
+    DEPENDS ${PROJECT_SOURCE_DIR}/tools/scenes/squares.py
+    COMMENT "squares.py: ${count} squares, depth ${depth} -> ${name}.gltf" VERBATIM)
+  qr_scene_data_of(${dir}/scene_data ${dir}/${name}.gltf 64x64 0,0,0)
+  add_library(qr_limits_${name} OBJECT ${dir}/scene_data.cpp)
+  target_include_directories(qr_limits_${name} PRIVATE ${dir})
+  target_link_libraries(qr_limits_${name} PRIVATE qraster_core)
+  set_target_properties(qr_limits_${name} PROPERTIES EXCLUDE_FROM_ALL ON)
+endfunction()
+qr_limits_scene(objects_over 9 0)  # 9 objects, 12 frames
+qr_limits_scene(frames_over 8 1)   # 8 objects, 19 frames
+qr_limits_scene(at_limits 8 0)     # 8 objects, 11 frames
+set(expect_failure ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
+add_test(NAME firmware.scene_objects_over_limit_rejected
+  COMMAND ${CMAKE_COMMAND} "-DCMD=${CMAKE_COMMAND};--build;${CMAKE_BINARY_DIR};--target;qr_limits_objects_over"
+          "-DEXPECT=objects_over.gltf: 9 objects, more than this build's core draws \\(QR_MAX_OBJECTS in qraster/config.h\\)"
+          -DERROR_LINES=1 -P ${expect_failure})
+add_test(NAME firmware.scene_frames_over_limit_rejected
+  COMMAND ${CMAKE_COMMAND} "-DCMD=${CMAKE_COMMAND};--build;${CMAKE_BINARY_DIR};--target;qr_limits_frames_over"
+          "-DEXPECT=frames_over.gltf: 19 frames, more than this build's core holds \\(QR_MAX_FRAMES in qraster/config.h\\)"
+          -DERROR_LINES=1 -P ${expect_failure})
+add_test(NAME firmware.scene_at_limits_compiles
+  COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target qr_limits_at_limits)
+# (Each builds in this build tree: one at a time.)
+set_tests_properties(firmware.scene_objects_over_limit_rejected firmware.scene_frames_over_limit_rejected
+  firmware.scene_at_limits_compiles PROPERTIES RESOURCE_LOCK qr_build_tree)
 
 # (c) The symbol check on every ELF, and on a canary that must fail it.
 foreach(t IN LISTS QR_FIRMWARE_ELFS)

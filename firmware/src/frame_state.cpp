@@ -70,7 +70,9 @@ bool start_frame(const FixedScene& scene, const SceneGraph& graph, Shading shadi
                  Workspace& work, bool cluster_rows) {
     if (width < 1 || height < 1 || width > kMaxTargetSize || height > kMaxTargetSize) return false;
     if (scene.mesh_count < 1 || scene.mesh_count > kMaxMeshes) return false;
-    const uint32_t head = frame_state_bytes(scene);
+    const uint32_t entries = row_entries(scene);
+    if (entries > 0xFFFFu) return false;  // FrameState::row_entries and ObjectState's are uint16
+    const uint32_t head = frame_state_bytes(scene.mesh_count, entries);
     if (work.bytes < head + record_bytes(shading, true) && work.bytes < workspace_bytes(scene, shading)) return false;
     QR_PROFILE(kStageFrame);
     FrameState& fs = *static_cast<FrameState*>(work.memory);
@@ -78,7 +80,7 @@ bool start_frame(const FixedScene& scene, const SceneGraph& graph, Shading shadi
     fs.shading = shading;
     fs.objects = scene.mesh_count;
     fs.width = static_cast<int16_t>(width), fs.height = static_cast<int16_t>(height);
-    fs.row_entries = static_cast<uint16_t>(row_entries(scene));
+    fs.row_entries = static_cast<uint16_t>(entries);
     int16_t* rows = fs.rows();
     uint16_t entry = 0;
     const vertex::DepthRange depth = vertex::depth_range(scene, graph);

@@ -84,3 +84,35 @@
 #ifndef QR_POW_TABLE_ERROR_MILLI
 #define QR_POW_TABLE_ERROR_MILLI 100
 #endif
+
+// The most objects (FixedScene::meshes: mesh nodes, a mesh beyond 65,535
+// vertices counting once per batch) and frames (FixedScene::frames: the
+// objects' nodes and their parents, the camera's and the light's) of a scene.
+// They size SceneGraph::frame[] and FixedScene::frames[] and bound the
+// per-object frame state; no arithmetic depends on them, so host and device
+// frames stay bit-exact whatever they are. Boards: 8 objects and 16 frames
+// (every board's scene fits, and a SceneGraph of 16 frames is 1 KB of a
+// device's stack). Builds that define QR_LARGE_SCENES (the host build:
+// firmware/CMakeLists.txt, for qraster render/compare/animate/view, the
+// reference and the tests): 255 objects, the most FixedScene::mesh_count and
+// FrameState::objects (uint8) hold, so no per-object field widens and no
+// board's frame state grows (public sample models need up to 77); 1024
+// frames, four per object at the object limit (2CylinderEngine needs 83 for
+// its 67 mesh nodes), 72 KB per SceneGraph on the host's stack. The host
+// sizes the workspace per scene, so a large limit costs a small scene
+// nothing. tools/scene_to_c's output refuses to compile, in one line, where
+// the scene exceeds the limits of the build that compiles it.
+#ifdef QR_LARGE_SCENES
+#ifndef QR_MAX_OBJECTS
+#define QR_MAX_OBJECTS 255
+#endif
+#ifndef QR_MAX_FRAMES
+#define QR_MAX_FRAMES 1024
+#endif
+#endif
+#ifndef QR_MAX_OBJECTS
+#define QR_MAX_OBJECTS 8
+#endif
+#ifndef QR_MAX_FRAMES
+#define QR_MAX_FRAMES 16
+#endif

@@ -53,7 +53,8 @@ uint32_t workspace_cache_bytes(const FixedScene& scene, uint16_t slots, Shading 
 
 // Starts a frame of width x height: the per-frame state into the workspace,
 // every vertex record emptied. False, changing nothing a strip could use, if
-// the scene has no object or more than kMaxMeshes, if
+// the scene has no object or more than kMaxMeshes (config.h: QR_MAX_OBJECTS)
+// or more than 65,535 clusters in all, if
 // the size is outside [1, kMaxTargetSize] or the workspace holds less than
 // the state and one record.
 bool begin_frame(const FixedScene& scene, const SceneGraph& graph, Shading shading, int width, int height,

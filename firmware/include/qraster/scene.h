@@ -4,6 +4,7 @@
 #pragma once
 #include <stdint.h>
 
+#include "qraster/config.h"
 #include "qraster/fixmath.h"
 #include "qraster/frame.h"
 #include "qraster/pow_table.h"
@@ -11,7 +12,9 @@
 
 namespace qr {
 
-constexpr int kMaxFrames = 16;
+// The limits of this build (config.h: QR_MAX_OBJECTS, QR_MAX_FRAMES).
+constexpr int kMaxFrames = QR_MAX_FRAMES;
+static_assert(kMaxFrames >= 2 && kMaxFrames <= 32767, "QR_MAX_FRAMES: frame indices are int16");
 
 // The seed's material with the light colour folded in: each term of
 // I = LC*(Ka*Ca + Kd*Cd*max(N.L,0) + Ks*Cs*max(R.V,0)^s) is one constant per
@@ -51,11 +54,12 @@ struct Cluster {
 };
 
 struct FrameInit {
-    int8_t parent;  // index into FixedScene::frames, -1 = the scene root
+    int16_t parent;  // index into FixedScene::frames, -1 = the scene root
     RigidTransform to_parent;
 };
 
-constexpr int kMaxMeshes = 8;
+constexpr int kMaxMeshes = QR_MAX_OBJECTS;
+static_assert(kMaxMeshes >= 1 && kMaxMeshes <= 255, "QR_MAX_OBJECTS: FixedScene::mesh_count is uint8");
 
 // One object of the scene: a mesh node's triangles, its material and its
 // frame. Every object is drawn into the same frame and depth buffer.
@@ -74,7 +78,7 @@ struct FixedMesh {
     Vec3i bound_centre;    // MU
     int32_t bound_radius;  // MU
     int32_t max_edge;      // LU, the longest edge of any triangle, rounded up
-    int8_t frame;          // its node in FixedScene::frames
+    int16_t frame;         // its node in FixedScene::frames
     uint32_t first_record; // its vertices' records follow the earlier objects' (the sum of their vertex counts)
 };
 
@@ -87,8 +91,8 @@ struct FixedScene {
     // Perspective camera: looks down -Z of its frame, +Y up.
     uint32_t inv_tan_half_fov_q16;  // 1 / tan(yfov / 2), Q16
     int32_t znear;                  // CU, > 0
-    uint8_t frame_count;
-    int8_t camera_frame, light_frame;
+    uint16_t frame_count;  // 1..kMaxFrames
+    int16_t camera_frame, light_frame;
     FrameInit frames[kMaxFrames];
 };
 
@@ -96,7 +100,7 @@ struct FixedScene {
 // application may change between frames (move the bunny, move the light).
 struct SceneGraph {
     Frame frame[kMaxFrames];
-    uint8_t count;
+    uint16_t count;
 };
 
 void init_scene_graph(const FixedScene& scene, SceneGraph* graph);
