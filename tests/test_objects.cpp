@@ -533,6 +533,28 @@ TEST_F(ManyObjects, FortyMeshNodesAreEveryOneDrawnWithinOneLevel) {
         }
         EXPECT_EQ(alone_total, std::count(f.covered.begin(), f.covered.end(), 1));
     }
+    // In strips of 16 rows with a cache of 64 records, bit for bit the whole
+    // frame (each object's clusters have their own entries in the frame state).
+    const qr::Shading sh = qr::Shading::phong;
+    std::vector<qr::pixel_t> whole(240 * 240), strips(240 * 240);
+    std::vector<qr::depth_t> zw(240 * 240), zs(240 * 240);
+    for (int pass = 0; pass < 2; ++pass) {
+        const uint32_t bytes = pass ? qr::workspace_cache_bytes(c->fixed, 64, sh) : qr::workspace_bytes(c->fixed, sh);
+        std::vector<uint64_t> memory((bytes + 7) / 8);
+        qr::Workspace work{memory.data(), bytes};
+        qr::SceneGraph graph;
+        qr::init_scene_graph(c->fixed, &graph);
+        ASSERT_TRUE(qr::begin_frame(c->fixed, graph, sh, 240, 240, work));
+        const int strip = pass ? 16 : 240;
+        for (int row0 = 0; row0 < 240; row0 += strip) {
+            qr::Target t{240, 240, (pass ? strips : whole).data() + row0 * 240, (pass ? zs : zw).data() + row0 * 240, row0, strip};
+            qr::clear_target(t, qr::pixel_t{});
+            ASSERT_TRUE(qr::render_rows(c->fixed, t, work, nullptr));
+        }
+    }
+    EXPECT_GT(std::count_if(zw.begin(), zw.end(), [](qr::depth_t z) { return z != static_cast<qr::depth_t>(qr::kDepthMax); }), 40 * 100);
+    EXPECT_TRUE(strips == whole);
+    EXPECT_TRUE(zs == zw);
     // The CLI draws the same scene (exit 0, every triangle).
     const qr::test::CliRun r =
         qr::test::run_cli(dir, {"render", path, "--mode", "phong", "--out", file("many.png").string()});
