@@ -105,6 +105,12 @@ function(qr_scene_data_of out_stem scene size)
     DEPENDS ${QR_SCENE_TO_C} ${scene} ${QR_SCENE_BUFFERS}
     COMMENT "scene_to_c: ${scene} at ${size} -> ${out_stem}.cpp"
     VERBATIM)
+  # One producer for every ELF that compiles the files (qr_firmware depends on
+  # it): with the Makefile generator, ELFs built in parallel would otherwise
+  # each run the command and race on the same outputs.
+  get_filename_component(dir ${out_stem} DIRECTORY)
+  get_filename_component(dir ${dir} NAME)
+  add_custom_target(qr_${dir}_data DEPENDS ${out_stem}.cpp ${out_stem}.h)
 endfunction()
 function(qr_scene_data out_stem size)
   qr_scene_data_of(${out_stem} ${QR_FIRMWARE_SCENE} ${size} ${ARGN})
@@ -152,6 +158,11 @@ function(qr_firmware name ldscript)
   target_compile_definitions(${name} PRIVATE QR_MCU_CPU_NAME="${QR_MCU_CPU}" QR_PIXEL_FORMAT=QR_FMT_${QR_PIPELINE_FORMATS})
   target_link_libraries(${name} PRIVATE qr_board_common)
   target_link_options(${name} PRIVATE -T${ldscript} -L${QR_COMMON} -Wl,-Map=$<TARGET_FILE:${name}>.map)
+  foreach(src ${ARGN})  # generated scene data: built once, by its own target (qr_scene_data_of)
+    if(src MATCHES "/([^/]+)/scene_data\\.cpp$")
+      add_dependencies(${name} qr_${CMAKE_MATCH_1}_data)
+    endif()
+  endforeach()
   add_custom_command(TARGET ${name} POST_BUILD
     COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${QR_ARM_SIZE} -DELF=$<TARGET_FILE:${name}> -P ${QR_CHECK_ELF}
     VERBATIM)
