@@ -25,6 +25,27 @@ namespace {
 using namespace qr::host;
 namespace fs = std::filesystem;
 
+// A 240x240 frame of `scene` drawn whole with a record per vertex, and in
+// strips of 16 rows with a cache of 64 records: colour and depth of each.
+void whole_and_strips(const qr::FixedScene& scene, qr::Shading sh, std::vector<qr::pixel_t>& whole,
+                      std::vector<qr::depth_t>& zw, std::vector<qr::pixel_t>& strips, std::vector<qr::depth_t>& zs) {
+    whole.assign(240 * 240, {}), strips.assign(240 * 240, {}), zw.assign(240 * 240, 0), zs.assign(240 * 240, 0);
+    for (int pass = 0; pass < 2; ++pass) {
+        const uint32_t bytes = pass ? qr::workspace_cache_bytes(scene, 64, sh) : qr::workspace_bytes(scene, sh);
+        std::vector<uint64_t> memory((bytes + 7) / 8);
+        qr::Workspace work{memory.data(), bytes};
+        qr::SceneGraph graph;
+        qr::init_scene_graph(scene, &graph);
+        ASSERT_TRUE(qr::begin_frame(scene, graph, sh, 240, 240, work));
+        const int strip = pass ? 16 : 240;
+        for (int row0 = 0; row0 < 240; row0 += strip) {
+            qr::Target t{240, 240, (pass ? strips : whole).data() + row0 * 240, (pass ? zs : zw).data() + row0 * 240, row0, strip};
+            qr::clear_target(t, qr::pixel_t{});
+            ASSERT_TRUE(qr::render_rows(scene, t, work, nullptr));
+        }
+    }
+}
+
 std::string floor_scene_path() { return std::string(QR_SOURCE_DIR) + "/assets/bunny_floor.gltf"; }
 
 Scene posed(const std::string& path, glm::dvec3 rotate) {
@@ -327,22 +348,9 @@ TEST(Batches, AMeshBeyond16BitIndicesIsDrawnInBatchesWithinOneLevel) {
     }
     // In strips, with a cache: the records are numbered past 65,535.
     const qr::Shading sh = qr::Shading::gouraud;
-    std::vector<qr::pixel_t> whole(240 * 240), strips(240 * 240);
-    std::vector<qr::depth_t> zw(240 * 240), zs(240 * 240);
-    for (int pass = 0; pass < 2; ++pass) {
-        const uint32_t bytes = pass ? qr::workspace_cache_bytes(c->fixed, 64, sh) : qr::workspace_bytes(c->fixed, sh);
-        std::vector<uint64_t> memory((bytes + 7) / 8);
-        qr::Workspace work{memory.data(), bytes};
-        qr::SceneGraph graph;
-        qr::init_scene_graph(c->fixed, &graph);
-        ASSERT_TRUE(qr::begin_frame(c->fixed, graph, sh, 240, 240, work));
-        const int strip = pass ? 16 : 240;
-        for (int row0 = 0; row0 < 240; row0 += strip) {
-            qr::Target t{240, 240, (pass ? strips : whole).data() + row0 * 240, (pass ? zs : zw).data() + row0 * 240, row0, strip};
-            qr::clear_target(t, qr::pixel_t{});
-            ASSERT_TRUE(qr::render_rows(c->fixed, t, work, nullptr));
-        }
-    }
+    std::vector<qr::pixel_t> whole, strips;
+    std::vector<qr::depth_t> zw, zs;
+    ASSERT_NO_FATAL_FAILURE(whole_and_strips(c->fixed, sh, whole, zw, strips, zs));
     EXPECT_TRUE(strips == whole);
     EXPECT_TRUE(zs == zw);
 }
@@ -536,22 +544,9 @@ TEST_F(ManyObjects, FortyMeshNodesAreEveryOneDrawnWithinOneLevel) {
     // In strips of 16 rows with a cache of 64 records, bit for bit the whole
     // frame (each object's clusters have their own entries in the frame state).
     const qr::Shading sh = qr::Shading::phong;
-    std::vector<qr::pixel_t> whole(240 * 240), strips(240 * 240);
-    std::vector<qr::depth_t> zw(240 * 240), zs(240 * 240);
-    for (int pass = 0; pass < 2; ++pass) {
-        const uint32_t bytes = pass ? qr::workspace_cache_bytes(c->fixed, 64, sh) : qr::workspace_bytes(c->fixed, sh);
-        std::vector<uint64_t> memory((bytes + 7) / 8);
-        qr::Workspace work{memory.data(), bytes};
-        qr::SceneGraph graph;
-        qr::init_scene_graph(c->fixed, &graph);
-        ASSERT_TRUE(qr::begin_frame(c->fixed, graph, sh, 240, 240, work));
-        const int strip = pass ? 16 : 240;
-        for (int row0 = 0; row0 < 240; row0 += strip) {
-            qr::Target t{240, 240, (pass ? strips : whole).data() + row0 * 240, (pass ? zs : zw).data() + row0 * 240, row0, strip};
-            qr::clear_target(t, qr::pixel_t{});
-            ASSERT_TRUE(qr::render_rows(c->fixed, t, work, nullptr));
-        }
-    }
+    std::vector<qr::pixel_t> whole, strips;
+    std::vector<qr::depth_t> zw, zs;
+    ASSERT_NO_FATAL_FAILURE(whole_and_strips(c->fixed, sh, whole, zw, strips, zs));
     EXPECT_GT(std::count_if(zw.begin(), zw.end(), [](qr::depth_t z) { return z != static_cast<qr::depth_t>(qr::kDepthMax); }), 40 * 100);
     EXPECT_TRUE(strips == whole);
     EXPECT_TRUE(zs == zw);
