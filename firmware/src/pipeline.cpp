@@ -52,7 +52,7 @@ struct FrameJob {
     int32_t y_lo = INT32_MAX, y_hi = INT32_MIN;
     bool y_bounds = true, track_rows = false;
     // The cache slot of record id: id mod capacity, a mask for a power of two
-    // (ARMv6-M has no divider: a modulo is a call of ~70 instructions).
+    // (ARMv6-M has no divider: a modulo there is a call of libgcc's __udivsi3).
     uint32_t mask = (capacity & (capacity - 1)) == 0 ? capacity - 1 : 0;
     uint32_t slot_of(uint32_t id) const { return mask || capacity == 1 ? id & mask : id % capacity; }
 

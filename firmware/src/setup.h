@@ -101,7 +101,7 @@ inline PrecisePlane make_precise_plane(const Setup& s, int64_t f0, int64_t f1, i
 // `swapped` says so; `c` is reordered accordingly.
 bool setup_triangle(Corner c[3], int rows_lo, int rows_hi, int width, Setup& s, bool& swapped);
 
-// The planes of `count` attributes with corner values v[0..2][first ..]
+// The planes of kCount attributes with corner values v[0..2][first ..]
 // (|v_k - v_0| < 2^30), one shift for the group: for attributes that share a
 // scale (the three colour channels, a vector's components).
 template <int kCount>
