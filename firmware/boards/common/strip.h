@@ -1,6 +1,7 @@
 // One strip of a frame as the strip boards draw it (mps2's strip ELFs, the
-// micro:bit, the OLED): cleared, rendered by render_rows, its figures added
-// to the frame's and the ticks it took to `ticks`.
+// micro:bit, the OLED, the Pico): cleared, rendered by render_rows, its
+// figures added to the frame's and, unless ticks is null, the SysTick ticks
+// it took to *ticks.
 #pragma once
 #include <stdint.h>
 
@@ -8,12 +9,12 @@
 #include "qraster/pipeline.h"
 
 inline bool render_strip(const qr::FixedScene& scene, qr::Target& strip, qr::Workspace& work, qr::RenderStats& total,
-                         uint32_t& ticks) {
+                         uint32_t* ticks) {
     qr::RenderStats st{};
-    const uint32_t t0 = qr_ticks_now();
+    const uint32_t t0 = ticks ? qr_ticks_now() : 0;
     qr::clear_target(strip, qr::pixel_t{});
     const bool drawn = qr::render_rows(scene, strip, work, &st);
-    ticks += qr_ticks_since(t0);
+    if (ticks) *ticks += qr_ticks_since(t0);
     total.shaded += st.shaded, total.fragments += st.fragments, total.triangles = st.triangles;
     total.rasterized += st.rasterized, total.culled += st.culled, total.clipped += st.clipped;
     total.skipped += st.skipped;

@@ -68,7 +68,7 @@ FrameResult render_and_send(const qr::SceneGraph& graph, qr::display::Ssd0323& p
         qr::pixel_t* color = g_strip_color[s & 1];  // not the one the interrupt may still be sending
         const int row0 = s * kStripRows;
         qr::Target strip{kW, kH, color, g_strip_depth, row0, kStripRows};
-        f.drawn = render_strip(qr_scene::kScene, strip, work, f.stats, f.render_ticks);
+        f.drawn = render_strip(qr_scene::kScene, strip, work, f.stats, &f.render_ticks);
         // The window waits for strip s-1 to be out; then strip s goes to the interrupt.
         f.sent = f.drawn && panel.set_window(0, row0, kW, kStripRows) && g_ssi.send_gray4(color, kW * kStripRows);
     }

@@ -63,7 +63,7 @@ FrameResult render_strips(const qr::SceneGraph& graph, qr::Shading mode, qr::dis
     f.sent = f.drawn;
     for (int row0 = 0; f.drawn && f.sent && row0 < kH; row0 += kStripRows) {
         qr::Target strip{kW, kH, g_strip_color, g_strip_depth, row0, kStripRows};
-        f.drawn = render_strip(qr_scene::kScene, strip, work, f.stats, f.ticks);
+        f.drawn = render_strip(qr_scene::kScene, strip, work, f.stats, &f.ticks);
         for (int i = 0; i < kW * kStripRows; ++i) f.covered += g_strip_depth[i] != qr::kDepthMax;
         // The strip's window and RAMWR, then its pixels (through the depth strip as scratch).
         f.sent = f.drawn && panel.set_window(0, static_cast<uint16_t>(row0), kW - 1, static_cast<uint16_t>(row0 + kStripRows - 1)) &&

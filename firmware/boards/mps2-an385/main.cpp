@@ -60,7 +60,7 @@ __attribute__((noinline)) uint32_t render_strips(const qr::SceneGraph& graph, qr
     for (int row0 = 0; drawn && row0 < kH; row0 += kStripRows) {
         const int rows = kH - row0 < kStripRows ? kH - row0 : kStripRows;
         qr::Target strip{kW, kH, g_strip_color, g_strip_depth, row0, rows};
-        drawn = render_strip(qr_scene::kScene, strip, work, total, ticks);
+        drawn = render_strip(qr_scene::kScene, strip, work, total, &ticks);
         for (int i = 0; i < kW * rows; ++i) g_color[row0 * kW + i] = g_strip_color[i], g_depth[row0 * kW + i] = g_strip_depth[i];
     }
     return ticks;

@@ -31,6 +31,7 @@
 #include "qraster/pipeline.h"
 #include "rp2040.h"
 #include "scene_data.h"
+#include "strip.h"
 #include "text.h"
 
 #include <string.h>
@@ -275,12 +276,8 @@ bool render_and_send(const qr::SceneGraph& graph, qr::Shading mode, int frame, F
         while (g_strips_done + 1 < q) {  // strip q - 2 (the same buffer) has been read
         }
         qr::Target strip{kW, kH, color, g_strip_depth, row0, rows};
-        qr::RenderStats st{};
         sio_set(kPinRender);
-        qr::clear_target(strip, qr::pixel_t{});
-        drawn = qr::render_rows(qr_scene::kScene, strip, work, &st);
-        log.stats.shaded += st.shaded, log.stats.fragments += st.fragments, log.stats.triangles = st.triangles;
-        log.stats.rasterized += st.rasterized, log.stats.culled += st.culled;
+        drawn = render_strip(qr_scene::kScene, strip, work, log.stats, nullptr);  // timed by the harness (GP26)
         if (!drawn) {
             sio_clr(kPinRender);
             break;
