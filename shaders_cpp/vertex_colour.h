@@ -33,6 +33,7 @@ struct ColourFrag<0> {
     static constexpr int kVaryings = 3;
     static constexpr int kGroups = 1, kGroupSize[1] = {3};  // one scale for the three channels
     static constexpr bool kPrecise = false;
+    static constexpr bool kLevels = true;  // shade is rgb = v >> 16, nothing else (traverse.h may inline it)
     struct Const {};
     static void shade(const Uniforms&, const Const&, const uint32_t v[], int32_t rgb[3]) {
         rgb[0] = static_cast<int32_t>(v[0]) >> 16;

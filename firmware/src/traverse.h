@@ -14,6 +14,7 @@
 #include "qraster/framebuffer.h"
 #include "qraster/pipeline.h"
 #include "setup.h"
+#include "span_armv6m.h"
 
 namespace qr {
 namespace raster {
@@ -103,6 +104,17 @@ inline uint32_t start_of(const PrecisePlane& p, int32_t, int32_t, int32_t x, int
 inline uint32_t step_of(const Plane& p) { return p.gx; }
 inline uint32_t step_of(const PrecisePlane& p) { return p.gx; }
 
+// Frag::kLevels, false where it is not declared: the program writes its
+// first three varyings >> 16 as the levels.
+template <class F, class = void>
+struct WritesLevels {
+    static constexpr bool value = false;
+};
+template <class F>
+struct WritesLevels<F, decltype(void(F::kLevels))> {
+    static constexpr bool value = F::kLevels;
+};
+
 // A fragment program over stepped values: `Frag` has kVaryings and
 //   static void shade(const Uniforms&, const typename Frag::Const&, const uint32_t v[], int32_t rgb[3])
 // writing 8-bit levels (unclamped). Returns the fragments that failed the depth test.
@@ -128,6 +140,19 @@ uint32_t run_spans(const SpanStart* __restrict sp, int count, const Bary& bary, 
         Frag::shade(u, k, none, rgb);
         flat = store(rgb, 0, 0);
     }
+#if defined(QR_SPAN_ARMV6M)
+    // The per-vertex modes' colour on the Cortex-M0: the pixels in span_armv6m.h.
+    constexpr bool kLevelLoop = WritesLevels<Frag>::value && N == 3;
+    static_assert(kDepthStep == 14, "level_span shifts the depth by 14");
+    LevelSteps ls;
+    if constexpr (kLevelLoop) {
+        ls.dz = dp.gx;
+        for (int i = 0; i < 3; ++i) ls.dc[i] = step_of(pl[i]);
+        ls.colour_offset = static_cast<int32_t>(colour_from_depth);
+        ls.hidden = 0;
+        ls.to6 = kRgb565Tables.to6;
+    }
+#endif
     for (; count > 0; --count, ++sp) {
         const int32_t y = sp->y, x0 = sp->x0, x1 = sp->x1;
         fragments += static_cast<uint32_t>(x1 - x0 + 1);
@@ -138,6 +163,12 @@ uint32_t run_spans(const SpanStart* __restrict sp, int count, const Bary& bary, 
         depth_t* const row = depth_base + y * width;
         depth_t* zb = row + x0;
         depth_t* const end = row + x1;
+#if defined(QR_SPAN_ARMV6M)
+        if constexpr (kLevelLoop) {
+            level_span(&ls, zb, end, z, v[0], v[1], v[2]);
+            continue;
+        }
+#endif
         for (;;) {
             const uint32_t zz = z >> kDepthStep;
             if (zz < *zb) {
@@ -164,6 +195,9 @@ uint32_t run_spans(const SpanStart* __restrict sp, int count, const Bary& bary, 
             for (int i = 0; i < N; ++i) v[i] += step_of(pl[i]);
         }
     }
+#if defined(QR_SPAN_ARMV6M)
+    if constexpr (kLevelLoop) hidden += ls.hidden;
+#endif
     return hidden;
 }
 
