@@ -14,7 +14,7 @@ struct GouraudShader {
     using Triangle = ColourTriangle;
     template <int V>
     using Frag = ColourFrag<V>;
-    static constexpr int kVariants = 3;
+    static constexpr int kVariants = 4;
     static constexpr int stats_slot(int v) { return v; }  // RenderStats::variant
     static constexpr int kAttributes = 3;
     static const int32_t* attributes(const Uniforms&, uint16_t, const VertexData& d, int32_t*) { return d.rgb; }

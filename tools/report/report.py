@@ -35,8 +35,8 @@ MODES = ["diffuse", "gouraud", "phong"]
 # RenderStats::variant: ColourFrag<V> (shaders_cpp/vertex_colour.h) and
 # PhongFrag<V> (shaders_cpp/phong.h).
 PROGRAMS = {
-    "diffuse": ["affine", "perspective 32-bit", "perspective 64-bit"],
-    "gouraud": ["affine", "perspective 32-bit", "perspective 64-bit"],
+    "diffuse": ["affine", "perspective 32-bit", "perspective 64-bit", "flat"],
+    "gouraud": ["affine", "perspective 32-bit", "perspective 64-bit", "flat"],
     "phong": ["fast", "exact", "no highlight", "facing away"],
 }
 

@@ -138,7 +138,7 @@ int main() {
                   << " ticks=" << ticks << " covered=" << covered << " shaded=" << stats.shaded
                   << " fragments=" << stats.fragments << " triangles=" << stats.triangles
                   << " rasterized=" << stats.rasterized << " culled=" << stats.culled << " clipped=" << stats.clipped
-                  << " variants=" << stats.variant[0] << "," << stats.variant[1] << "," << stats.variant[2];
+                  << " variants=" << stats.variant[0] << "," << stats.variant[1] << "," << stats.variant[2] << "," << stats.variant[3];
                 report.line(t);
             }
         const bool stack_ok = qr_stack_used() < qr_stack_size();
