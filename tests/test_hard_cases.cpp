@@ -367,6 +367,44 @@ TEST(HardCase, PerspectiveColourDenominatorPastItsRange) {
     }
 }
 
+// 6c. Corners of one colour (the ambient term alone): the flat program, whose
+// pixel is that colour exactly, whatever the w ratio; one unit of difference
+// in one channel and the triangle is interpolated again.
+TEST(HardCase, OneColourAtEveryCornerIsFlat) {
+    int32_t colour[3][3] = {{(37 << 16) + 5, 200 << 16, 1 << 15}, {(37 << 16) + 5, 200 << 16, 1 << 15},
+                            {(37 << 16) + 5, 200 << 16, 1 << 15}};
+    const uint32_t w[3] = {1, 1u << 20, 7};
+    qr::TriangleIn t{};
+    for (int k = 0; k < 3; ++k) {
+        const qr::Recip rw = qr::recip(w[k]);
+        t.attr[k] = colour[k], t.w[k] = static_cast<int32_t>(w[k]), t.rw[k] = rw.m, t.rw_shift[k] = rw.shift;
+    }
+    t.clipped = true;
+    const qr::Uniforms u{};
+    {
+        qr::ColourTriangle tri;
+        qr::Corners corners;
+        ASSERT_EQ(tri.setup(u, t, corners), 3);
+        int32_t rgb[3];
+        qr::ColourFrag<3>::shade(u, tri.flat, nullptr, rgb);
+        EXPECT_EQ(rgb[0], 37);
+        EXPECT_EQ(rgb[1], 200);
+        EXPECT_EQ(rgb[2], 0);
+    }
+    colour[1][2] += 1;
+    qr::ColourTriangle tri;
+    qr::Corners corners;
+    EXPECT_EQ(tri.setup(u, t, corners), 2);  // this w ratio's program
+    // And on the bunny: a mode's frame has flat triangles (the dark side).
+    Scene s = load_gltf_scene(qr::test::default_scene_path());
+    for (Mode m : {Mode::diffuse, Mode::gouraud}) {
+        SimFrame f;
+        const ErrorStats e = against_reference(s, m, 240, &f);
+        EXPECT_GE(f.stats.variant[3], f.stats.rasterized / 4) << mode_name(m);
+        EXPECT_LE(e.max_abs, 1) << mode_name(m) << " " << format_stats(e);
+    }
+}
+
 TEST(HardCase, VerticesBehindTheCamera) {
     Scene s = qr::test::plane_scene(128);
     qr::test::add_triangle(s.mesh, {-60, -10, 200}, {60, -10, 200}, {0, -10, -100}, {0, 1, 0});
