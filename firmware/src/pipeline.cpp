@@ -124,11 +124,11 @@ struct FrameJob {
                 return;
             }
         }
+        using raster::kWinding;
         raster::Corner c[3];
-        for (int k = 0; k < 3; ++k) c[k] = {v[k]->r.x, v[k]->r.y, v[k]->r.depth};
+        for (int k = 0; k < 3; ++k) c[k] = {v[kWinding[k]]->r.x, v[kWinding[k]]->r.y, v[kWinding[k]]->r.depth};
         raster::Setup s;
-        bool swapped = false;
-        if (!raster::setup_triangle(c, rows_lo, rows_hi, target.width, s, swapped)) {
+        if (!raster::setup_triangle(c, rows_lo, rows_hi, target.width, s)) {
             ++st.culled;
             return;
         }
@@ -143,16 +143,15 @@ struct FrameJob {
             else attr[k] = Shader::attributes(u, idx[k], v[k]->data(), buf[k]);
         }
         QR_PROFILE(kStageSetup);
-        const int order[3] = {0, swapped ? 2 : 1, swapped ? 1 : 2};
         TriangleIn t;
         for (int k = 0; k < 3; ++k) {
-            const Record& r = v[order[k]]->r;
-            t.attr[k] = attr[order[k]];
-            t.index[k] = idx[order[k]];
+            const Record& r = v[kWinding[k]]->r;
+            t.attr[k] = attr[kWinding[k]];
+            t.index[k] = idx[kWinding[k]];
             t.w[k] = r.w;
             t.rw[k] = r.rw;
             t.rw_shift[k] = vertex::rw_shift(r);
-            t.data[k] = reinterpret_cast<const int32_t*>(&v[order[k]]->data());
+            t.data[k] = reinterpret_cast<const int32_t*>(&v[kWinding[k]]->data());
         }
         t.clipped = false;
         t.face = face;
@@ -270,17 +269,15 @@ struct FrameJob {
         Record r[kClipMaxVertices];
         for (int k = 0; k < n; ++k) vertex::project(view, Vec3i{p[k].x, p[k].y, -(p[k].w > 0 ? p[k].w : 1)}, r[k]);
         for (int k = 1; k + 1 < n; ++k) {
-            const int ids[3] = {0, k, k + 1};
+            const int order[3] = {0, k + 1, k};  // the fan triangle (0, k, k + 1) in kWinding
             raster::Corner c[3];
-            for (int j = 0; j < 3; ++j) c[j] = {r[ids[j]].x, r[ids[j]].y, r[ids[j]].depth};
+            for (int j = 0; j < 3; ++j) c[j] = {r[order[j]].x, r[order[j]].y, r[order[j]].depth};
             raster::Setup s;
-            bool swapped = false;
-            if (!raster::setup_triangle(c, rows_lo, rows_hi, target.width, s, swapped)) {
+            if (!raster::setup_triangle(c, rows_lo, rows_hi, target.width, s)) {
                 ++st.culled;
                 continue;
             }
             ++st.rasterized;
-            const int order[3] = {ids[0], swapped ? ids[2] : ids[1], swapped ? ids[1] : ids[2]};
             TriangleIn t;
             for (int j = 0; j < 3; ++j) {
                 t.attr[j] = p[order[j]].varying;

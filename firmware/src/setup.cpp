@@ -4,27 +4,24 @@
 namespace qr {
 namespace raster {
 
-bool setup_triangle(Corner c[3], int rows_lo, int rows_hi, int width, Setup& s, bool& swapped) {
+bool setup_triangle(const Corner c[3], int rows_lo, int rows_hi, int width, Setup& s) {
     const int32_t dx1 = c[1].x - c[0].x, dy1 = c[1].y - c[0].y;
     const int32_t dx2 = c[2].x - c[0].x, dy2 = c[2].y - c[0].y;
-    // Object-space CCW fronts are clockwise in y-down screen space: area2 < 0.
+    // Object-space CCW fronts, given as (0, 2, 1), run counter-clockwise in
+    // y-down screen space: area2 > 0.
     // Exact in 32 bits when every delta is below 2^15 (the bunny's case).
     // (d + 2^14) < 2^15 for each: every delta in [-2^14, 2^14), 64 pixels.
     const uint32_t span = static_cast<uint32_t>(dx1 + 16384) | static_cast<uint32_t>(dy1 + 16384) |
                           static_cast<uint32_t>(dx2 + 16384) | static_cast<uint32_t>(dy2 + 16384);
     int64_t area2;
     if (span < (1u << 15)) {
-        const int32_t a = dx2 * dy1 - dx1 * dy2;  // |products| <= 2^28
+        const int32_t a = dx1 * dy2 - dx2 * dy1;  // |products| <= 2^28
         if (a <= 0) return false;                  // a back face or no area
         area2 = a;
     } else {
-        area2 = static_cast<int64_t>(dx2) * dy1 - static_cast<int64_t>(dx1) * dy2;
+        area2 = static_cast<int64_t>(dx1) * dy2 - static_cast<int64_t>(dx2) * dy1;
         if (area2 <= 0) return false;
     }
-    const Corner t = c[1];
-    c[1] = c[2];
-    c[2] = t;
-    swapped = true;
 
     int32_t minx = c[0].x, maxx = c[0].x, miny = c[0].y, maxy = c[0].y;
     for (int k = 1; k < 3; ++k) {

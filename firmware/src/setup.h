@@ -95,11 +95,14 @@ inline PrecisePlane make_precise_plane(const Setup& s, int64_t f0, int64_t f1, i
             static_cast<uint32_t>(gy)};
 }
 
-// Cull, box and edges for a triangle in the order the mesh gives it. Returns
-// false (nothing to draw) for a back face, a zero-area triangle or an empty
-// box. On success the winding is made positive (vertices 1 and 2 swapped) and
-// `swapped` says so; `c` is reordered accordingly.
-bool setup_triangle(Corner c[3], int rows_lo, int rows_hi, int width, Setup& s, bool& swapped);
+// Cull, box and edges for a triangle in the rasterizer's winding: the mesh's
+// corners 0, 2, 1 (kWinding), which a front face runs through counter-clockwise
+// on the y-down screen. Returns false (nothing to draw) for a back face, a
+// zero-area triangle or an empty box.
+bool setup_triangle(const Corner c[3], int rows_lo, int rows_hi, int width, Setup& s);
+
+// The mesh corner each of the rasterizer's corners is.
+constexpr int kWinding[3] = {0, 2, 1};
 
 // The planes of kCount attributes with corner values v[0..2][first ..]
 // (|v_k - v_0| < 2^30), one shift for the group: for attributes that share a
