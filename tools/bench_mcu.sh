@@ -120,7 +120,7 @@ END {
 
 # The strip variants (issue 11) against the whole frame of the same mode.
 strip_rows="$(sed -n 's/.* strip_rows=\([0-9]*\).*/\1/p' "$work/mps2-m3-qraster_mps2_strips/report.txt" | head -1)"
-printf '\nstrips of %s rows (begin_frame, then clear + render_rows per strip), goal <= 1.3x the whole frame\n' "$strip_rows"
+printf '\nstrips of %s rows (begin_frame, then render_rows per strip; its clear not counted, as in the whole frame), goal <= 1.3x the whole frame\n' "$strip_rows"
 printf '%-20s %14s %22s %26s\n' "" "whole frame" "strips, all records" "strips, 64-record cache"
 for preset in mps2-m3 mps2-m0; do
   cpu="${preset#mps2-}"

@@ -50,7 +50,7 @@ void clock_init() {
 }
 
 struct FrameResult {
-    uint32_t render_ticks = 0;  // the core's calls (begin_frame, clear_target, render_rows)
+    uint32_t render_ticks = 0;  // the core's calls (begin_frame, render_rows; not the strips' clear: strip.h)
     uint32_t frame_ticks = 0;   // begin_frame to the last byte out: rendering, windows, the interrupt
     qr::RenderStats stats{};
     bool drawn = false, sent = false;

@@ -47,7 +47,7 @@ const qr::Shading kModes[] = {qr::Shading::diffuse, qr::Shading::gouraud, qr::Sh
 const qr::display::PanelSpec& kPanel = qr::display::kSt7789_240x240;
 
 struct FrameResult {
-    uint32_t ticks = 0;  // the core's calls (begin_frame, clear_target, render_rows)
+    uint32_t ticks = 0;  // the core's calls (begin_frame, render_rows; not the strips' clear: strip.h)
     uint32_t covered = 0;
     qr::RenderStats stats{};
     bool drawn = false, sent = false;
