@@ -216,8 +216,10 @@ protected:
     // Every command on scene (those that render, if renders_only) refused
     // with "<program>: <scene>: <line>", or succeeding if line is empty,
     // within the contract. A line "A ... B" matches any text in place of "...".
-    void expect_every_command(const std::string& scene, const std::string& line, bool renders_only = false) {
+    // Returns each command's run, for tests that hold them to more than the contract.
+    std::vector<ChildRun> expect_every_command(const std::string& scene, const std::string& line, bool renders_only = false) {
         const Bounds b = contract(fs::file_size(scene));
+        std::vector<ChildRun> runs;
         for (const Command& c : commands(scene)) {
             if (renders_only && std::string(c.name) == "scene_to_c") continue;
             SCOPED_TRACE(c.name);
@@ -234,7 +236,9 @@ protected:
             EXPECT_LE(r.peak_mib, b.mib) << "contract: " << b.mib << " MiB for " << fs::file_size(scene) << " bytes";
             std::printf("[ resources] %-10s %6.2f s CPU (bound %.1f), %.2f s wall  %7.1f MiB (bound %.0f)\n", c.name,
                         r.cpu_seconds, b.seconds, r.seconds, r.peak_mib, b.mib);
+            runs.push_back(r);
         }
+        return runs;
     }
 
     static void expect_line(const std::string& got, const std::string& want) {
@@ -371,6 +375,25 @@ TEST_F(Resources, OverdrawRefusedBeforeRendering) {
                          "mesh: the screen boxes of its front faces cover 79925336 pixels at 240x240, 1388 times the "
                          "image; the limit is 16 times",
                          true);
+}
+
+// The file limit (README: 256 MiB of buffers as base64 and 8 MiB of JSON),
+// checked before the file is read: a file one byte over it (sparse: only its
+// last byte is written) is refused at once, its bytes never loaded.
+TEST_F(Resources, FileOverTheLimitRefusedBeforeReading) {
+    const std::uint64_t limit = 4 * qr::host::kMaxBufferBytes / 3 + (std::uint64_t{8} << 20);
+    ASSERT_EQ(limit, 366302549u);  // the README's figure
+    const std::string scene = path("big.gltf");
+    {
+        std::ofstream f(scene, std::ios::binary);
+        f.seekp(static_cast<std::streamoff>(limit));
+        f.put('}');
+    }
+    ASSERT_EQ(fs::file_size(scene), limit + 1);
+    for (const ChildRun& r : expect_every_command(scene, "file: 366302550 bytes exceeds the limit of 366302549 bytes")) {
+        EXPECT_LE(r.cpu_seconds, 0.5 * kSanitizerTime);  // the contract allows 177 s
+        EXPECT_LE(r.peak_mib, 64 * kSanitizerMemory) << "the file was read";  // and 2 GiB
+    }
 }
 
 // The overdraw limit against the scene the project renders: the bunny's front
