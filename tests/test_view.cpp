@@ -8,6 +8,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -68,6 +69,21 @@ int wait_exit(pid_t pid, std::chrono::milliseconds patience) {
         if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
         if (Clock::now() > end) return -1;
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+}
+
+// As wait_exit, and the child's CPU time (user + system) in *cpu_seconds.
+int wait_exit_cpu(pid_t pid, std::chrono::milliseconds patience, double* cpu_seconds) {
+    const auto end = Clock::now() + patience;
+    for (;;) {
+        int status = 0;
+        struct rusage u {};
+        if (wait4(pid, &status, WNOHANG, &u) == pid) {
+            *cpu_seconds = double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + double(u.ru_utime.tv_usec + u.ru_stime.tv_usec) / 1e6;
+            return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        }
+        if (Clock::now() > end) return -1;
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
 }
 
@@ -312,7 +328,9 @@ protected:
 
 TEST_F(View, KeysGiveTheFramesOfRenderForTheSamePoseAndMode) {
     start_view({"--paused", "--mode", "diffuse", "--rotate", "0,30,0", "--light", "10,30,0", "--zoom", "3"});
-    wait_title({"view: diffuse |", "paused --rotate 0,30,0 --light 10,30,0 |"});
+    // Paused, the title has the mode, the host time, the fragments, the pose
+    // and the error figures against the reference.
+    wait_title({"view: diffuse |", " ms/frame | ", " fragments | ", "paused --rotate 0,30,0 --light 10,30,0 | vs reference: max "});
     expect_window_renders(240, 240, 3, "diffuse", {"--rotate", "0,30,0", "--light", "10,30,0"});
 
     keys("3 Right d");  // phong, the node 10 degrees about Y, the light 5 along +X of the scene frame
@@ -339,6 +357,12 @@ TEST_F(View, KeysGiveTheFramesOfRenderForTheSamePoseAndMode) {
     std::vector<std::string> render = {"render", "--size", "240x240", "--mode", "gouraud"};
     render.insert(render.end(), pose.begin(), pose.end());
     EXPECT_TRUE(png(file("qraster-gouraud-001.png")) == cli_image(render, "--out"));
+
+    // The other keys: diffuse, +10 degrees about X, the light 10 along -X, 5
+    // along -Y (Q, E, Q) and 5 along +Z (S alone moves the light).
+    keys("1 Down a a q e q s");
+    wait_title({"view: diffuse |", "paused --rotate 0,40,0 --light 5,25,0 |"});
+    expect_window_renders(240, 240, 3, "diffuse", {"--rotate", "0,40,0", "--light", "5,25,0"});
     quit_view();
 }
 
@@ -408,6 +432,71 @@ TEST_F(View, AFrameThatDrawsNothingSaysWhyInTheTitleAndOnceOnStderr) {
                    "qraster: " + scene_ + ": warning: frame 0 (--rotate 0,60,0): " + why + "\n");
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kSanitizerTime = 5;  // what ASan + UBSan cost (as tests/test_resources.cpp)
+#else
+constexpr double kSanitizerTime = 1;
+#endif
+
+// Issue 13: view opens in under a second and draws at the display's refresh
+// on one core, for the default scene (at zoom 3, the README's figure).
+TEST_F(View, OpensWithinASecondAndDrawsAtTheRefreshOnOneCore) {
+    // The whole of a run that quits after its first frame: start, the
+    // scene loaded, the window opened, the frame shown, SDL shut down.
+    const auto start = Clock::now();
+    view_ = spawn({QR_CLI_PATH, "view", scene_, "--zoom", "3", "--save-dir", dir.string(), "--frames", "1"}, display_,
+                  file("view.out"), file("view.err"));
+    double cpu = 0;
+    int status = wait_exit_cpu(view_, kPatience, &cpu);
+    const double first_s = std::chrono::duration<double>(Clock::now() - start).count();
+    ASSERT_EQ(status, 0) << qr::test::read_all(file("view.err"));
+    view_ = -1;
+    std::string out = qr::test::read_all(file("view.out"));
+    int hz = 0, shown_ms = -1;
+    ASSERT_EQ(std::sscanf(out.substr(out.find("display ")).c_str(), "display %d Hz; first frame shown %d ms", &hz, &shown_ms), 2)
+        << out;
+    std::printf("[ view] --frames 1: %.3f s from the start to the exit, first frame shown %d ms after the start; %d Hz\n",
+                first_s, shown_ms, hz);
+    EXPECT_LT(first_s, 1.0 * kSanitizerTime);
+    EXPECT_LT(shown_ms, 1000 * kSanitizerTime);
+    ASSERT_GT(hz, 0);
+
+    // Two seconds of the turntable: a frame every refresh period, and the
+    // CPU the view takes (it has one thread that renders) well within one core.
+    const long frames = 2 * hz;
+    const auto t0 = Clock::now();
+    view_ = spawn({QR_CLI_PATH, "view", scene_, "--zoom", "3", "--save-dir", dir.string(), "--frames", std::to_string(frames)},
+                  display_, file("view.out"), file("view.err"));
+    status = wait_exit_cpu(view_, kPatience, &cpu);
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    ASSERT_EQ(status, 0) << qr::test::read_all(file("view.err"));
+    view_ = -1;
+    out = qr::test::read_all(file("view.out"));
+    long drawn = 0, late = 0, intervals = 0;
+    double render_ms = 0, interval_ms = 0;
+    const size_t at = out.find("view: ", out.find('\n'));
+    ASSERT_NE(at, std::string::npos) << out;
+    ASSERT_EQ(std::sscanf(out.c_str() + at,
+                          "view: %ld frames drawn, host render median %lf ms/frame (conversion + integer core), frame "
+                          "interval median %lf ms, %ld of %ld intervals",
+                          &drawn, &render_ms, &interval_ms, &late, &intervals),
+              5)
+        << out;
+    const double period_ms = 1000.0 / hz;
+    std::printf("[ view] --frames %ld: %.2f s wall, %.2f s CPU (%.2f ms a frame); render median %.2f ms, interval median "
+                "%.2f ms (period %.2f), %ld of %ld intervals over 1.5 periods\n",
+                frames, wall, cpu, 1000 * cpu / drawn, render_ms, interval_ms, period_ms, late, intervals);
+    EXPECT_EQ(drawn, frames);
+    EXPECT_EQ(intervals, frames - 1);
+    // Every refresh: the median interval is the period (the loop sleeps to
+    // the next one), and few are late even on the shared machine.
+    EXPECT_LE(interval_ms, 1.1 * period_ms * kSanitizerTime);
+    EXPECT_GE(interval_ms, 0.9 * period_ms);
+    EXPECT_LE(late, intervals / 10 + (kSanitizerTime > 1 ? intervals : 0));
+    // One core: the CPU per frame below the period.
+    EXPECT_LT(1000 * cpu / drawn, period_ms * kSanitizerTime);
+}
+
 class ViewWithoutDisplay : public qr::test::TestDir {
 protected:
     ViewWithoutDisplay() : TestDir("qr_view_nodisplay_") {}
@@ -427,7 +516,10 @@ TEST_F(ViewWithoutDisplay, SaysSoInOneLineAndTheOtherCommandsWork) {
     const CliRun animate = qr::test::run_cli(
         dir, {"animate", "--size", "32x32", "--frames", "2", "--out", file("b.png").string()}, no_display);
     EXPECT_EQ(animate.exit_code, 0) << animate.err;
-    EXPECT_TRUE(fs::exists(file("a.png")) && fs::exists(file("b.png")));
+    const CliRun compare = qr::test::run_cli(
+        dir, {"compare", QR_DEFAULT_SCENE, "--size", "32x32", "--heatmap", file("c.png").string()}, no_display);
+    EXPECT_EQ(compare.exit_code, 0) << compare.err;
+    EXPECT_TRUE(fs::exists(file("a.png")) && fs::exists(file("b.png")) && fs::exists(file("c.png")));
 }
 
 }  // namespace
