@@ -81,3 +81,8 @@ add_dependencies(test_objects qraster)
 add_test(NAME assets.bunny_floor_is_generated
   COMMAND sh -c "d=$(mktemp -d) && cp '${PROJECT_SOURCE_DIR}/assets/bunny.gltf' \"$d\" && python3 '${PROJECT_SOURCE_DIR}/tools/scenes/bunny_floor.py' \"$d\" >/dev/null && cmp \"$d/bunny_floor.gltf\" '${PROJECT_SOURCE_DIR}/assets/bunny_floor.gltf' && cmp \"$d/floor.bin\" '${PROJECT_SOURCE_DIR}/assets/floor.bin'; r=$?; rm -rf \"$d\"; exit $r")
 set_tests_properties(assets.bunny_floor_is_generated PROPERTIES LABELS unit)
+# docs/turntable.png (the README's animation) is what `qraster animate` makes of the default scene with the core as built:
+# a change to the core's images regenerates it with the command below (as the golden hashes).
+add_test(NAME docs.turntable_is_generated
+  COMMAND sh -c "d=$(mktemp -d) && '$<TARGET_FILE:qraster>' animate --size 120x120 --frames 36 --out \"$d/t.png\" >/dev/null && cmp \"$d/t.png\" '${PROJECT_SOURCE_DIR}/docs/turntable.png'; r=$?; rm -rf \"$d\"; [ $r -eq 0 ] || echo 'docs/turntable.png differs: build/host/host/qraster animate --size 120x120 --frames 36 --out docs/turntable.png'; exit $r")
+set_tests_properties(docs.turntable_is_generated PROPERTIES LABELS unit)
