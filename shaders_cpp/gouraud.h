@@ -22,6 +22,10 @@ struct GouraudShader {
     static void vertex(const Uniforms& u, const VertexIn& in, VertexData& out) {
         const Vec3i p = position_lu(in.position);
         const Vec3s l = normalize_q14(sub(u.light_in_object, p));
+        // The light behind the surface: phong_light's colour is the ambient
+        // term alone, without V (the dark side, about half the lit vertices).
+        const int32_t nl = n_dot_l_q14(in.normal, l);
+        if (nl <= 0 && !u.material.specular_behind) return compose(u.material, nl, 0, out.rgb);
         const Vec3s v = normalize_q14(sub(u.eye_in_object, p));
         phong_light(u.material, in.normal, l, v, true, out.rgb);
     }

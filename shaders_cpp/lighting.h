@@ -43,10 +43,13 @@ inline void compose(const MaterialLevels& m, int32_t n_dot_l, uint32_t spec, int
                  static_cast<int32_t>((static_cast<uint32_t>(m.specular[c]) * spec) >> m.specular_shift);
 }
 
+// N.L of unit N and L (Q14), Q14.
+inline int32_t n_dot_l_q14(Vec3s n, Vec3s l) { return (n.x * l.x + n.y * l.y + n.z * l.z + (1 << 13)) >> 14; }
+
 // Unit N, L, V (Q14) to the colour, Q16 levels: the per-vertex programs and
 // the fragment programs' fallback.
 inline void phong_light(const MaterialLevels& m, Vec3s n, Vec3s l, Vec3s v, bool specular, int32_t rgb[3]) {
-    const int32_t nl = (n.x * l.x + n.y * l.y + n.z * l.z + (1 << 13)) >> 14;  // N.L, Q14
+    const int32_t nl = n_dot_l_q14(n, l);
     uint32_t spec = 0;
     if (specular && (nl > 0 || m.specular_behind)) {
         const int32_t k = 2 * nl;  // d = 2 (N.L) N - L - V
