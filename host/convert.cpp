@@ -229,7 +229,7 @@ void check_frame(const Scene& s, const ObjectRef& o, const std::string& el, int 
 
 // One object's arrays and FixedMesh (all but its frame and first record).
 void convert_mesh(const Scene& s, const ObjectRef& o, const std::string& el, int frac, glm::dvec3 light_world,
-                  ConvertedMesh& out, FixedMesh& f) {
+                  int cluster_triangles, ConvertedMesh& out, FixedMesh& f) {
     const Mesh& mesh = o.mesh;
     const int mfrac = frac + kMeshFineBits;  // mesh positions are MU
     out.positions.reserve(mesh.positions.size());
@@ -280,7 +280,7 @@ void convert_mesh(const Scene& s, const ObjectRef& o, const std::string& el, int
 
     check_frame(s, o, el, frac, light_world);
 
-    out.clusters = make_clusters(out.positions, out.normals, out.indices, QR_CLUSTER_TRIANGLES);
+    out.clusters = make_clusters(out.positions, out.normals, out.indices, cluster_triangles);
     if (out.clusters.size() > 65535) fail(el, std::to_string(out.clusters.size()) + " clusters: the core holds 65535");
     out.faces = face_planes(out.positions, out.normals, out.indices, &f.max_edge);
     f.vertex_count = static_cast<uint16_t>(out.positions.size());
@@ -298,7 +298,8 @@ bool same_arrays(const ObjectRef& a, const ObjectRef& b) {
 
 }  // namespace
 
-std::unique_ptr<ConvertedScene> convert_scene(const Scene& s) {
+std::unique_ptr<ConvertedScene> convert_scene(const Scene& s, int cluster_triangles) {
+    if (cluster_triangles < 1) fail("scene", std::to_string(cluster_triangles) + " triangles per cluster: at least 1");
     auto out = std::make_unique<ConvertedScene>();
     // Every object, a mesh beyond 16-bit indices as several batches (each an
     // object of the core with the same frame and material).
@@ -411,7 +412,7 @@ std::unique_ptr<ConvertedScene> convert_scene(const Scene& s) {
         } else {
             out->arrays_of[k] = static_cast<int>(out->meshes.size());
             ConvertedMesh& cm = out->meshes.emplace_back();
-            convert_mesh(s, objs[k], el, frac, light_world, cm, fm);
+            convert_mesh(s, objs[k], el, frac, light_world, cluster_triangles, cm, fm);
             fm.positions = cm.positions.data();
             fm.normals = cm.normals.data();
             fm.indices = cm.indices.data();

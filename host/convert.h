@@ -2,6 +2,7 @@
 // The length scale is chosen from the scene's bounds so the mesh uses the
 // whole int16 range; geometry the formats cannot hold is refused.
 #pragma once
+#include "qraster/config.h"
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -44,7 +45,10 @@ struct ConvertedScene {
 };
 
 // Throws ConvertError with one line naming the element and the limit.
-std::unique_ptr<ConvertedScene> convert_scene(const Scene& scene);
+// cluster_triangles: the most triangles a cluster holds (config.h's
+// QR_CLUSTER_TRIANGLES; a strip build with a small vertex cache may want
+// smaller ones: docs/firmware.md). The image does not depend on it.
+std::unique_ptr<ConvertedScene> convert_scene(const Scene& scene, int cluster_triangles = QR_CLUSTER_TRIANGLES);
 
 // A rigid transform (quaternion + translation in scene units) in the core's
 // format, for updating a frame between renders.

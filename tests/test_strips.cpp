@@ -113,6 +113,37 @@ TEST(Strips, ClustersKeepEachStripToTheTrianglesNearIt) {
         << "whole " << whole.rasterized << " strips " << strips.rasterized;
 }
 
+// The micro:bit's scene has clusters of QR_DEFAULT_MICROBIT_CLUSTER_TRIANGLES
+// (scene_to_c --cluster-triangles): the frame of every cluster size is the
+// frame of config.h's, whole and in strips through a 16-record cache, and
+// no cluster holds more than asked.
+TEST(Strips, ClusterSizeChangesTheWorkNotTheFrame) {
+    const Scene s = load_gltf_scene(qr::test::default_scene_path());
+    const auto base = convert_scene(s);
+    for (qr::Shading sh : {qr::Shading::diffuse, qr::Shading::phong}) {
+        const Frame want = render_frame(*base, sh, 240, 240, false, qr::workspace_bytes(base->fixed, sh));
+        ASSERT_GT(want.shaded, 10000u);
+        for (int n : {1, 8, 16, 64}) {
+            SCOPED_TRACE("clusters of " + std::to_string(n));
+            const auto c = convert_scene(s, n);
+            const qr::FixedMesh& m = c->fixed.meshes[0];
+            uint32_t triangles = 0;
+            for (uint16_t k = 0; k < m.cluster_count; ++k) {
+                EXPECT_LE(m.clusters[k].count, static_cast<uint32_t>(n)) << "cluster " << k;
+                triangles += m.clusters[k].count;
+            }
+            EXPECT_EQ(triangles, m.triangle_count);
+            EXPECT_GE(m.cluster_count * n, m.triangle_count);
+            // (The fragments shaded depend on the order: a nearer triangle
+            // drawn later shades a pixel again. The frame does not.)
+            const Frame f = render_frame(*c, sh, 240, 8, false, qr::workspace_cache_bytes(c->fixed, 16, sh));
+            EXPECT_TRUE(f.color == want.color);
+            EXPECT_TRUE(f.depth == want.depth);
+        }
+    }
+    EXPECT_THROW(convert_scene(s, 0), ConvertError);
+}
+
 TEST(Strips, RenderRowsNeedsAStartedFrameOfItsSize) {
     auto c = convert_scene(load_gltf_scene(qr::test::default_scene_path()));
     const uint32_t bytes = qr::workspace_bytes(c->fixed, qr::Shading::diffuse);

@@ -64,6 +64,7 @@ struct Board {
     int rows;
     int colour_strips;
     int slots;
+    int cluster_triangles;  // scene_to_c --cluster-triangles of its scene
 };
 
 uint32_t board_workspace(const qr::FixedScene& f, const Board& b) {
@@ -116,10 +117,11 @@ int main(int argc, char** argv) {
 
         // The boards as their presets build them.
         const Board boards[] = {
-            {"mps2-an385 (qraster_mps2)", &kPanels[1], 0, 1, 0},
-            {"microbit", &kPanels[1], QR_DEFAULT_STRIP_ROWS, 1, QR_DEFAULT_MICROBIT_CACHE_SLOTS},
-            {"lm3s6965evb", &kPanels[0], QR_DEFAULT_OLED_STRIP_ROWS, 2, QR_DEFAULT_OLED_CACHE_SLOTS},
-            {"rp2040-pico", &kPanels[1], QR_DEFAULT_PICO_STRIP_ROWS, 2, 0},
+            {"mps2-an385 (qraster_mps2)", &kPanels[1], 0, 1, 0, QR_CLUSTER_TRIANGLES},
+            {"microbit", &kPanels[1], QR_DEFAULT_STRIP_ROWS, 1, QR_DEFAULT_MICROBIT_CACHE_SLOTS,
+             QR_DEFAULT_MICROBIT_CLUSTER_TRIANGLES},
+            {"lm3s6965evb", &kPanels[0], QR_DEFAULT_OLED_STRIP_ROWS, 2, QR_DEFAULT_OLED_CACHE_SLOTS, QR_CLUSTER_TRIANGLES},
+            {"rp2040-pico", &kPanels[1], QR_DEFAULT_PICO_STRIP_ROWS, 2, 0, QR_CLUSTER_TRIANGLES},
         };
         std::printf("\nWhat each board's firmware allocates (its preset's defaults; the workspace for the mode that needs most)\n\n");
         std::printf("| board | frame | rows | colour | depth | workspace | records | total |\n|---|---|---:|---:|---:|---:|---|---:|\n");
@@ -127,10 +129,17 @@ int main(int argc, char** argv) {
             const Panel& p = *b.panel;
             const int r = b.rows ? b.rows : p.h;
             const uint32_t colour = uint32_t(b.colour_strips) * p.w * r * p.pixel, depth = uint32_t(p.w) * r * kDepth;
-            const uint32_t work = board_workspace(f, b);
-            char records[64];
+            // A board whose scene has clusters of another size: its own conversion.
+            const auto own = b.cluster_triangles == QR_CLUSTER_TRIANGLES ? nullptr
+                                                                         : convert_scene(load_gltf_scene(scene), b.cluster_triangles);
+            const uint32_t work = board_workspace(own ? own->fixed : f, b);
+            char records[96];
             if (b.slots) std::snprintf(records, sizeof records, "cache of %d", b.slots);
             else std::snprintf(records, sizeof records, "one per vertex (%u)", f.vertex_count);
+            if (own) {
+                const size_t n = std::strlen(records);
+                std::snprintf(records + n, sizeof records - n, ", clusters of %d", b.cluster_triangles);
+            }
             std::printf("| %s | %dx%d %s | %d | %d x %u | %u | %u | %s | %u |\n", b.name, p.w, p.h, p.format, r, b.colour_strips, uint32_t(p.w) * r * p.pixel, depth, work, records,
                         colour + depth + work);
         }

@@ -1,6 +1,7 @@
 // scene_to_c: a glTF scene as C++ const data for the firmware (everything in flash).
 //
 //   scene_to_c SCENE.gltf -o OUT.cpp [--size WxH] [--pose X,Y,Z]... [--cache-slots N]
+//              [--cluster-triangles N]
 //
 // Loads the scene with the host loader, converts it with convert_scene (the
 // same conversion the host simulator renders), and writes OUT.cpp plus OUT.h
@@ -19,6 +20,9 @@
 //                          frame state and a direct-mapped cache of N vertex
 //                          records in the mode that needs most (the static
 //                          workspace of a small-RAM board, sized at build time)
+// --cluster-triangles N (1..4096, default QR_CLUSTER_TRIANGLES): the most
+// triangles per cluster, for a strip build whose vertex cache favours smaller
+// ones (the image is the same).
 // Without --pose the table holds the scene's own pose (0,0,0).
 // Both files are written as "<file>.tmp" and renamed into place; any problem
 // is reported on one line naming the file, and nothing is left behind.
@@ -46,7 +50,8 @@ struct Failure : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-const char* kUsage = "usage: scene_to_c SCENE.gltf -o OUT.cpp [--size WxH] [--pose X,Y,Z]... [--cache-slots N]";
+const char* kUsage =
+    "usage: scene_to_c SCENE.gltf -o OUT.cpp [--size WxH] [--pose X,Y,Z]... [--cache-slots N] [--cluster-triangles N]";
 
 struct Options {
     std::string scene, out_cpp, out_h;
@@ -54,6 +59,7 @@ struct Options {
     long cache_slots = 0;  // 0: no cache sizes in the header
     std::vector<std::string> pose_names;
     std::vector<glm::dvec3> poses;
+    int cluster_triangles = QR_CLUSTER_TRIANGLES;
 };
 
 Options parse(int argc, char** argv) {
@@ -80,6 +86,13 @@ Options parse(int argc, char** argv) {
             o.cache_slots = std::strtol(v.c_str(), &end, 10);
             if (v.empty() || *end || o.cache_slots < 1 || o.cache_slots > 65535)
                 throw Failure("--cache-slots: expected a whole number in 1..65535, got '" + v + "'");
+        } else if (a == "--cluster-triangles") {
+            const std::string v = value();
+            char* end = nullptr;
+            const long n = std::strtol(v.c_str(), &end, 10);
+            if (v.empty() || *end || n < 1 || n > 4096)
+                throw Failure("--cluster-triangles: expected a whole number in 1..4096, got '" + v + "'");
+            o.cluster_triangles = static_cast<int>(n);
         } else if (a == "--pose") {
             const std::string v = value();
             double x, y, z;
@@ -344,7 +357,7 @@ void write_atomically(const std::vector<std::pair<std::string, std::string>>& fi
 
 std::unique_ptr<ConvertedScene> convert(const Options& o, const Scene& s) {
     try {
-        return convert_scene(s);
+        return convert_scene(s, o.cluster_triangles);
     } catch (const ConvertError& e) {
         throw Failure(o.scene + ": " + e.what());
     }

@@ -8,6 +8,16 @@ set(QR_DEFAULT_STRIP_ROWS 8)
 # with 8-row strips and the 6.4 KB the core's stack needs, 16 records leave
 # 564 B of the 16 KB beyond the stack's high-water mark (docs/firmware.md).
 set(QR_DEFAULT_MICROBIT_CACHE_SLOTS 16)
+# Its scene's clusters: 16 triangles (scene_to_c --cluster-triangles), not
+# config.h's 32. With 16 records a cluster's vertices stay in the cache while
+# its triangles are drawn: the same strips and cache on mps2
+# (qraster_mps2_microbit), pose 0 diffuse / gouraud / phong, M0: 15.70 /
+# 16.43 / 19.96 M instructions with 32, 14.92 / 15.68 / 19.18 M with 16,
+# 14.13 / 14.86 / 18.40 M with 8 (M3: 8.14 / 8.61 / 10.87, 7.75 / 8.23 /
+# 10.47, 7.39 / 7.87 / 10.12 M). 8 needs 460 clusters' rows, 1.4 KB more than
+# 32 and beyond the 16 KB; 16 needs 460 B more. (mcu-profile of each build
+# at aab6382's core, clears included.) The whole frame is fastest with 32.
+set(QR_DEFAULT_MICROBIT_CLUSTER_TRIANGLES 16)
 # lm3s: 4 strips of 16 rows; two colour strips (GRAY4, a byte a pixel) and a
 # depth strip are 8 KB; with 64 records the frame costs 1.27x the whole frame
 # (docs/firmware.md, "The OLED").
