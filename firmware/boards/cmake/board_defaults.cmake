@@ -13,7 +13,7 @@ set(QR_DEFAULT_MICROBIT_CACHE_SLOTS 16)
 # its triangles are drawn: the same strips and cache on mps2
 # (qraster_mps2_microbit), pose 0 diffuse / gouraud / phong, M0: 15.70 /
 # 16.43 / 19.96 M instructions with 32, 14.92 / 15.68 / 19.18 M with 16,
-# 14.13 / 14.86 / 18.40 M with 8 (M3: 8.14 / 8.61 / 10.87, 7.75 / 8.23 /
+# 14.13 / 14.86 / 18.40 M with 8, 16.43 / 17.10 / 20.68 M with 64 (M3: 8.14 / 8.61 / 10.87, 7.75 / 8.23 /
 # 10.47, 7.39 / 7.87 / 10.12 M). 8 needs 460 clusters' rows, 1.4 KB more than
 # 32 and beyond the 16 KB; 16 needs 460 B more. (mcu-profile of each build
 # at aab6382's core, clears included.) The whole frame is fastest with 32.

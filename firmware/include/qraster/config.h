@@ -61,9 +61,11 @@
 // it). Measured on the 240x240 bunny, pose 0, diffuse / gouraud / phong, M3
 // (mcu-profile of the mps2 builds at aab6382): the whole frame 3.120 /
 // 3.276 / 5.507 M instructions with 8, 3.074 / 3.230 / 5.461 M with 16,
-// 3.054 / 3.210 / 5.440 M with 32; 8-row strips with every record 5.244 /
-// 5.412 / 7.931, 5.104 / 5.272 / 7.794, 5.160 / 5.328 / 7.854 M (M0: 8.98,
-// 8.50, 8.42 M diffuse). The boards' scenes may choose their own
+// 3.054 / 3.210 / 5.440 M with 32, 3.045 / 3.201 / 5.432 M with 64; 8-row
+// strips with every record 5.244 / 5.412 / 7.931, 5.104 / 5.272 / 7.794,
+// 5.160 / 5.328 / 7.854, 5.291 / 5.460 / 7.990 M (M0 diffuse: 8.98, 8.50,
+// 8.42, 8.52 M). 32: within 0.3 % of the best whole frame and of the best
+// strips on the M0. The boards' scenes may choose their own
 // (scene_to_c --cluster-triangles): the micro:bit's 16-record cache takes
 // 16 (firmware/boards/cmake/board_defaults.cmake).
 #ifndef QR_CLUSTER_TRIANGLES
