@@ -342,10 +342,21 @@ inline void walk(Walker& w, const Corner c[3], bool bounded) {
     if (t == b) b = t == 0 ? 1 : 0;
     const int m = 3 - t - b;
     const int tp = t == 0 ? 2 : t - 1, bp = b == 0 ? 2 : b - 1;  // the edges arriving at t and b
+    int y0, y1;
+    if (((c[0].y - kHalf) & (kOne - 1)) && ((c[1].y - kHalf) & (kOne - 1)) && ((c[2].y - kHalf) & (kOne - 1))) {
+        // No corner on a row of pixel centres (a corner lies on one at 1 in 256 of
+        // the sub-pixel rows): no vertex rows to test in full.
+        rows_between(c[t].y, c[m].y, s.py0, s.py1, y0, y1);
+        if (bounded) w.half_clipped(y0, y1, tp, t);
+        else w.half_inside(y0, y1, tp, t);
+        rows_between(c[m].y, c[b].y, s.py0, s.py1, y0, y1);
+        if (bounded) w.half_clipped(y0, y1, b, bp);
+        else w.half_inside(y0, y1, b, bp);
+        return;
+    }
     int vrow[3];
     for (int k = 0; k < 3; ++k) vrow[k] = ((c[k].y - kHalf) & (kOne - 1)) ? -1 : (c[k].y - kHalf) >> kSubpixelBits;
     auto on = [&](int y) { return y >= s.py0 && y <= s.py1; };
-    int y0, y1;
     if (on(vrow[t])) w.vertex_row(vrow[t]);
     rows_between(c[t].y, c[m].y, s.py0, s.py1, y0, y1);
     if (bounded) w.half_clipped(y0, y1, tp, t);  // above the middle vertex: the edges at the top vertex
