@@ -427,7 +427,7 @@ std::unique_ptr<ConvertedScene> convert_scene(const Scene& s, int cluster_triang
     }
     // The frame state numbers every object's clusters together in uint16.
     uint32_t entries = 0;
-    for (const FixedMesh& fm : out->fixed_meshes) entries += fm.clusters ? fm.cluster_count : 1u;
+    for (const FixedMesh& fm : out->fixed_meshes) entries += row_entries(fm);
     if (entries > 65535)
         fail("scene", std::to_string(entries) + " clusters in " + std::to_string(count) +
                           " objects: the core holds 65535 in all");

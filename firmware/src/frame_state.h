@@ -77,15 +77,6 @@ struct FrameState {
 constexpr int16_t kFacingAway = 0x4000, kRowMask = 0x3FFF;
 constexpr uint32_t kFrameReady = 0x51524652u;  // "QRFR"
 
-// The entries of FrameState::rows() of an object: its clusters, or one for an
-// object without a cluster array.
-inline uint16_t row_entries(const FixedMesh& m) { return m.clusters ? m.cluster_count : 1; }
-inline uint32_t row_entries(const FixedScene& s) {
-    uint32_t n = 0;
-    for (uint8_t k = 0; k < s.mesh_count; ++k) n += row_entries(s.meshes[k]);
-    return n;
-}
-
 // Bytes of the frame state for `objects` objects and `entries` cluster row
 // entries, rounded up so the vertex records after it stay 8-byte aligned.
 constexpr uint32_t frame_state_bytes(uint32_t objects, uint32_t entries) {

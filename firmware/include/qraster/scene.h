@@ -105,4 +105,14 @@ struct SceneGraph {
 
 void init_scene_graph(const FixedScene& scene, SceneGraph* graph);
 
+// The entries of the frame state's cluster rows (firmware/src/frame_state.h)
+// of an object: its clusters, or one for an object without a cluster array;
+// of a scene: every object's (the converter refuses more than 65535).
+inline uint16_t row_entries(const FixedMesh& m) { return m.clusters ? m.cluster_count : 1; }
+inline uint32_t row_entries(const FixedScene& s) {
+    uint32_t n = 0;
+    for (uint8_t k = 0; k < s.mesh_count; ++k) n += row_entries(s.meshes[k]);
+    return n;
+}
+
 }  // namespace qr
