@@ -237,8 +237,8 @@ if(QR_BOARD STREQUAL "mps2-an385")
               --host-qraster ${QR_HOST_QRASTER} --scene ${scene} --poses "${QR_FIRMWARE_POSES}"
               --work ${QR_TEST_DIR}/${t} --timeout ${QR_TIMEOUT} --expect-instructions-per-tick 40.000)
   endforeach()
-  # (b) The M0's assembly pixel loop (firmware/src/span_armv6m.h) against the
-  # loop it replaces, on random spans that reach every clamp, on the device.
+  # (b) The M0's assembly span loop (firmware/src/span_armv6m.h) against the
+  # C++ it replaces, on random spans that reach every clamp, on the device.
   if(QR_MCU_CPU STREQUAL "cortex-m0" AND QR_PIPELINE_FORMATS STREQUAL "RGB565")
     qr_firmware(qraster_mps2_span_test ${ld} mps2-an385/span_test.cpp)
     target_include_directories(qraster_mps2_span_test PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
@@ -247,7 +247,7 @@ if(QR_BOARD STREQUAL "mps2-an385")
       COMMAND ${QR_QEMU_ARM} -M mps2-an385 -nographic -monitor none -semihosting-config enable=on,target=native
               -kernel $<TARGET_FILE:qraster_mps2_span_test>)
     set_tests_properties(firmware.mps2.${cpu}.level_span PROPERTIES TIMEOUT 60 LABELS firmware
-      PASS_REGULAR_EXPRESSION "level_span: 4000 spans, [0-9]+ pixels, [0-9]+ hidden. shaded below 0 [0-9/]+, above 255 [0-9/]+: all equal")
+      PASS_REGULAR_EXPRESSION "level_spans: 1500 triangles, [0-9]+ spans, [0-9]+ pixels, [0-9]+ hidden. shaded below 0 [0-9/]+, above 255 [0-9/]+: all equal")
   endif()
 elseif(QR_BOARD STREQUAL "lm3s6965evb")
   # --- EK-LM3S6965: the OLED --------------------------------------------------

@@ -1,20 +1,25 @@
-// Stage 4's pixel loop on ARMv6-M for the programs that write their stepped
+// Stage 4's span loop on ARMv6-M for the programs that write their stepped
 // levels unchanged (Frag::kLevels: rgb = v >> 16, the per-vertex modes'
-// affine colour), into an RGB565 target with a 16-bit depth buffer.
+// affine colour), into an RGB565 target with a 16-bit depth buffer: each
+// span's start from the barycentrics, then its pixels.
 //
-// The same arithmetic as run_spans' loop in traverse.h, so the same bits:
-// depth z >> 14 tested against the buffer (unsigned, nearer is smaller), each
-// level v >> 16 clamped to [0, 255] by one unsigned test (out of range: 0 or
-// 255 by its sign), the RGB565 store's rounding tables, every value stepped
-// by one add modulo 2^32. What differs is only where the values live: the
-// Cortex-M0 has 8 low registers for its arithmetic and loads, and GCC's
-// allocation of run_spans' loop kept the steps and the table bases on the
-// stack. Here the four values and the two pointers the loads use stay in
+// The same arithmetic as run_spans in traverse.h, so the same bits: l1, l2
+// from the edge functions at the span's first pixel (Bary::l1, l2), the
+// depth and each level as base + ((l1 d1 + l2 d2) >> row_shift) (plane_at),
+// then per pixel the depth z >> 14 tested against the buffer (unsigned,
+// nearer is smaller), each level v >> 16 clamped to [0, 255] by one unsigned
+// test (out of range: 0 or 255 by its sign), the RGB565 store's rounding
+// tables, every value stepped by one add modulo 2^32. What differs is only
+// where the values live: the Cortex-M0 has 8 low registers for its
+// arithmetic and loads, and GCC's allocation of run_spans kept the steps and
+// the table bases on the stack and shuffled the starts through the high
+// registers. Here the four values and the two pointers the loads use stay in
 // r0-r7, the four steps, the span's last pixel and the 6-bit table in r8-r12
 // and lr, which ADD and CMP reach directly: 31 instructions a covered pixel,
-// 16 a hidden one, 18 to enter and leave a span (mcu-profile, mps2-m0 build:
-// gouraud pose 0 6.165 M to 6.007 M instructions a frame, diffuse 5.865 M to
-// 5.733 M).
+// 16 a hidden one, about 90 a span's start (mcu-profile, mps2-m0 build,
+// pose 0: the pixels alone in assembly took gouraud from 6.165 M to 6.007 M
+// instructions a frame; the starts too, 5.296 M to 5.128 M).
+// firmware.mps2.m0.level_span checks it on the device against the C++.
 #pragma once
 #include <stddef.h>
 #include <stdint.h>
@@ -27,46 +32,139 @@
 namespace qr {
 namespace raster {
 
-// What a triangle's spans share; the asm below reads it by these offsets.
-struct LevelSteps {
-    uint32_t dz;            // 0: the depth's step (depth << 14)
-    uint32_t dc[3];         // 4, 8, 12: the levels' steps (Q16)
-    int32_t colour_offset;  // 16: colour buffer - depth buffer, bytes
-    uint32_t hidden;        // 20: fragments that failed the depth test (added to)
-    const uint8_t* to6;     // 24
+// A triangle's spans for level_spans: the walker's spans (count >= 1), the
+// barycentrics and planes their starts come from (traverse.h's Bary, setup.h's
+// Plane: depth, then the three levels), and what the pixels need. The asm
+// reads it, Bary, Plane and SpanStart by the offsets checked in traverse.h.
+struct LevelJob {
+    const void* span;        // 0: SpanStart[count]
+    int32_t count;           // 4
+    const void* bary;        // 8: Bary
+    const void* depth;       // 12: Plane
+    const void* levels;      // 16: Plane[3]
+    uint8_t* depth_row0;     // 20: the depth buffer's row 0 (of the frame), bytes
+    int32_t row_bytes;       // 24
+    int32_t colour_offset;   // 28: colour buffer - depth buffer, bytes
+    uint32_t hidden;         // 32: fragments that failed the depth test (added to)
+    uint32_t fragments;      // 36: fragments (added to)
+    const uint8_t* to5;      // 40
+    const uint8_t* to6;      // 44
 };
-static_assert(offsetof(LevelSteps, hidden) == 20 && offsetof(LevelSteps, to6) == 24, "LevelSteps layout");
+static_assert(offsetof(LevelJob, hidden) == 32 && offsetof(LevelJob, to6) == 44, "LevelJob layout");
 
-// The pixels depth[0 .. last - depth] of one span: its first pixel's depth
-// z (depth << 14, plus half a unit) and levels c (Q16).
-inline void level_span(LevelSteps* k, uint16_t* depth, const uint16_t* last, uint32_t z, uint32_t c0, uint32_t c1,
-                       uint32_t c2) {
-    register uint16_t* r0 __asm("r0") = depth;
-    register uint32_t r1 __asm("r1") = z;
-    register uint32_t r2 __asm("r2") = c0;
-    register uint32_t r3 __asm("r3") = c1;
-    register uint32_t r4 __asm("r4") = c2;
-    register const uint8_t* r5 __asm("r5") = kRgb565Tables.to5;
-    register LevelSteps* r6 __asm("r6") = k;
-    register const uint16_t* r12 __asm("r12") = last;
+// Every span of the job: its start (l1, l2 from the edge functions, then
+// base + ((l1 d1 + l2 d2) >> row_shift) for the depth and each level, as
+// run_spans does), then its pixels.
+inline void level_spans(LevelJob* job) {
+    register LevelJob* r0 __asm("r0") = job;
     __asm volatile(
         ".syntax unified\n\t"
         // lr is not a register GCC lets an asm name: saved here, with r7 (the
-        // frame pointer of an unoptimised build); then [sp] = k and
+        // frame pointer of an unoptimised build); then [sp] = job and
         // [sp + 4] = the colour offset.
         "push {r7, lr}\n\t"
-        "ldr r7, [r6, #16]\n\t"
-        "push {r6, r7}\n\t"
-        "ldr r7, [r6, #0]\n\t"
-        "mov r8, r7\n\t"
-        "ldr r7, [r6, #4]\n\t"
-        "mov r9, r7\n\t"
-        "ldr r7, [r6, #8]\n\t"
-        "mov r10, r7\n\t"
-        "ldr r7, [r6, #12]\n\t"
-        "mov r11, r7\n\t"
-        "ldr r7, [r6, #24]\n\t"
-        "mov lr, r7\n\t"
+        "ldr r1, [r0, #28]\n\t"
+        "push {r0, r1}\n\t"
+        "ldr r1, [r0, #12]\n\t"  // the steps: depth, the three levels (Plane::gx)
+        "ldr r2, [r1, #16]\n\t"
+        "mov r8, r2\n\t"
+        "ldr r1, [r0, #16]\n\t"
+        "ldr r2, [r1, #16]\n\t"
+        "mov r9, r2\n\t"
+        "ldr r2, [r1, #36]\n\t"
+        "mov r10, r2\n\t"
+        "ldr r2, [r1, #56]\n\t"
+        "mov r11, r2\n\t"
+        "ldr r2, [r0, #44]\n\t"
+        "mov lr, r2\n\t"
+        "20:\n\t"  // the next span: r2 y, r3 x0, r4 x1
+        "ldr r1, [r0, #0]\n\t"
+        "ldmia r1!, {r2, r3, r4}\n\t"
+        "str r1, [r0, #0]\n\t"
+        "subs r5, r4, r3\n\t"
+        "adds r5, #1\n\t"
+        "ldr r6, [r0, #36]\n\t"
+        "adds r6, r6, r5\n\t"
+        "str r6, [r0, #36]\n\t"
+        "ldr r5, [r0, #24]\n\t"  // its row, its last pixel (r12) and its first (r5)
+        "muls r5, r2\n\t"
+        "ldr r6, [r0, #20]\n\t"
+        "adds r5, r5, r6\n\t"
+        "lsls r4, r4, #1\n\t"
+        "adds r4, r4, r5\n\t"
+        "mov r12, r4\n\t"
+        "lsls r6, r3, #1\n\t"
+        "adds r5, r5, r6\n\t"
+        "ldr r1, [r0, #8]\n\t"  // l1 = ((e2 + x0 ex2 + y ey2) >> shift) inv >> 15 (unsigned), in r4
+        "ldr r4, [r1, #4]\n\t"
+        "muls r4, r3\n\t"
+        "ldr r6, [r1, #8]\n\t"
+        "muls r6, r2\n\t"
+        "adds r4, r4, r6\n\t"
+        "ldr r6, [r1, #0]\n\t"
+        "adds r4, r4, r6\n\t"
+        "ldr r6, [r1, #24]\n\t"
+        "lsrs r4, r6\n\t"
+        "ldr r7, [r1, #28]\n\t"
+        "muls r4, r7\n\t"
+        "lsrs r4, r4, #15\n\t"
+        "ldr r6, [r1, #16]\n\t"  // l2 from e0, ex0, ey0, in r6
+        "muls r6, r3\n\t"
+        "ldr r3, [r1, #20]\n\t"
+        "muls r3, r2\n\t"
+        "adds r6, r6, r3\n\t"
+        "ldr r3, [r1, #12]\n\t"
+        "adds r6, r6, r3\n\t"
+        "ldr r3, [r1, #24]\n\t"
+        "lsrs r6, r3\n\t"
+        "muls r6, r7\n\t"
+        "lsrs r6, r6, #15\n\t"
+        "ldr r1, [r0, #16]\n\t"  // the levels' starts, the last first, on the stack
+        "ldr r2, [r1, #44]\n\t"
+        "muls r2, r4\n\t"
+        "ldr r3, [r1, #48]\n\t"
+        "muls r3, r6\n\t"
+        "adds r2, r2, r3\n\t"
+        "ldr r3, [r1, #52]\n\t"
+        "asrs r2, r3\n\t"
+        "ldr r3, [r1, #40]\n\t"
+        "adds r2, r2, r3\n\t"
+        "push {r2}\n\t"
+        "ldr r2, [r1, #24]\n\t"
+        "muls r2, r4\n\t"
+        "ldr r3, [r1, #28]\n\t"
+        "muls r3, r6\n\t"
+        "adds r2, r2, r3\n\t"
+        "ldr r3, [r1, #32]\n\t"
+        "asrs r2, r3\n\t"
+        "ldr r3, [r1, #20]\n\t"
+        "adds r2, r2, r3\n\t"
+        "push {r2}\n\t"
+        "ldr r2, [r1, #4]\n\t"
+        "muls r2, r4\n\t"
+        "ldr r3, [r1, #8]\n\t"
+        "muls r3, r6\n\t"
+        "adds r2, r2, r3\n\t"
+        "ldr r3, [r1, #12]\n\t"
+        "asrs r2, r3\n\t"
+        "ldr r3, [r1, #0]\n\t"
+        "adds r2, r2, r3\n\t"
+        "push {r2}\n\t"
+        "ldr r1, [r0, #12]\n\t"  // the depth's
+        "ldr r2, [r1, #4]\n\t"
+        "muls r2, r4\n\t"
+        "ldr r3, [r1, #8]\n\t"
+        "muls r3, r6\n\t"
+        "adds r2, r2, r3\n\t"
+        "ldr r3, [r1, #12]\n\t"
+        "asrs r2, r3\n\t"
+        "ldr r3, [r1, #0]\n\t"
+        "adds r2, r2, r3\n\t"
+        "push {r2}\n\t"
+        "ldr r7, [r0, #40]\n\t"
+        "movs r0, r5\n\t"
+        "movs r5, r7\n\t"
+        "pop {r1, r2, r3, r4}\n\t"
         "1:\n\t"  // r0 depth pointer, r1 z, r2-r4 levels, r5 to5, lr to6, r12 the last pixel
         "ldrh r6, [r0]\n\t"
         "lsrs r7, r1, #14\n\t"
@@ -103,12 +201,17 @@ inline void level_span(LevelSteps* k, uint16_t* depth, const uint16_t* last, uin
         "adds r0, #2\n\t"
         "cmp r0, r12\n\t"
         "bls 1b\n\t"
+        "ldr r0, [sp]\n\t"  // the spans left
+        "ldr r1, [r0, #4]\n\t"
+        "subs r1, #1\n\t"
+        "str r1, [r0, #4]\n\t"
+        "bne 20b\n\t"
         "b 10f\n\t"
         "5:\n\t"  // hidden
         "ldr r6, [sp]\n\t"
-        "ldr r7, [r6, #20]\n\t"
+        "ldr r7, [r6, #32]\n\t"
         "adds r7, #1\n\t"
-        "str r7, [r6, #20]\n\t"
+        "str r7, [r6, #32]\n\t"
         "b 9b\n\t"
         "6:\n\t"  // a level outside [0, 255]: 0 below, 255 above
         "asrs r6, r2, #31\n\t"
@@ -131,9 +234,9 @@ inline void level_span(LevelSteps* k, uint16_t* depth, const uint16_t* last, uin
         "mov lr, r7\n\t"
         "mov r7, r6\n\t"
         ".syntax divided\n\t"  // GCC's mode for inline asm
-        : "+l"(r0), "+l"(r1), "+l"(r2), "+l"(r3), "+l"(r4), "+l"(r6), "+r"(r12)
-        : "l"(r5)
-        : "r8", "r9", "r10", "r11", "cc", "memory");
+        : "+l"(r0)
+        :
+        : "r1", "r2", "r3", "r4", "r5", "r6", "r8", "r9", "r10", "r11", "r12", "cc", "memory");
 }
 
 }  // namespace raster

@@ -9,6 +9,7 @@
 // Rows are clipped to the target's window of rows (framebuffer.h), so the same
 // traversal renders a whole frame or one strip of it.
 #pragma once
+#include <stddef.h>
 #include <stdint.h>
 
 #include "qraster/framebuffer.h"
@@ -141,16 +142,24 @@ uint32_t run_spans(const SpanStart* __restrict sp, int count, const Bary& bary, 
         flat = store(rgb, 0, 0);
     }
 #if defined(QR_SPAN_ARMV6M)
-    // The per-vertex modes' colour on the Cortex-M0: the pixels in span_armv6m.h.
-    constexpr bool kLevelLoop = WritesLevels<Frag>::value && N == 3;
-    static_assert(kDepthStep == 14, "level_span shifts the depth by 14");
-    LevelSteps ls;
-    if constexpr (kLevelLoop) {
-        ls.dz = dp.gx;
-        for (int i = 0; i < 3; ++i) ls.dc[i] = step_of(pl[i]);
-        ls.colour_offset = static_cast<int32_t>(colour_from_depth);
-        ls.hidden = 0;
-        ls.to6 = kRgb565Tables.to6;
+    // The per-vertex modes' colour on the Cortex-M0: every span, its start
+    // and its pixels, in span_armv6m.h.
+    if constexpr (WritesLevels<Frag>::value && N == 3 && sizeof(P) == sizeof(Plane)) {
+        static_assert(kDepthStep == 14, "level_spans shifts the depth by 14");
+        static_assert(sizeof(SpanStart) == 12 && offsetof(SpanStart, x1) == 8, "SpanStart as level_spans reads it");
+        static_assert(offsetof(Bary, e2) == 0 && offsetof(Bary, ex2) == 4 && offsetof(Bary, ey2) == 8 &&
+                          offsetof(Bary, e0) == 12 && offsetof(Bary, ex0) == 16 && offsetof(Bary, ey0) == 20 &&
+                          offsetof(Bary, shift) == 24 && offsetof(Bary, inv) == 28,
+                      "Bary as level_spans reads it");
+        static_assert(sizeof(Plane) == 20 && offsetof(Plane, d1) == 4 && offsetof(Plane, d2) == 8 &&
+                          offsetof(Plane, row_shift) == 12 && offsetof(Plane, gx) == 16,
+                      "Plane as level_spans reads it");
+        if (count <= 0) return 0;
+        LevelJob job{sp, count, &b, &dp, pl, reinterpret_cast<uint8_t*>(depth_base), 2 * width,
+                     static_cast<int32_t>(colour_from_depth), 0, fragments, kRgb565Tables.to5, kRgb565Tables.to6};
+        level_spans(&job);
+        fragments = job.fragments;
+        return job.hidden;
     }
 #endif
     for (; count > 0; --count, ++sp) {
@@ -163,12 +172,6 @@ uint32_t run_spans(const SpanStart* __restrict sp, int count, const Bary& bary, 
         depth_t* const row = depth_base + y * width;
         depth_t* zb = row + x0;
         depth_t* const end = row + x1;
-#if defined(QR_SPAN_ARMV6M)
-        if constexpr (kLevelLoop) {
-            level_span(&ls, zb, end, z, v[0], v[1], v[2]);
-            continue;
-        }
-#endif
         for (;;) {
             const uint32_t zz = z >> kDepthStep;
             if (zz < *zb) {
@@ -195,9 +198,6 @@ uint32_t run_spans(const SpanStart* __restrict sp, int count, const Bary& bary, 
             for (int i = 0; i < N; ++i) v[i] += step_of(pl[i]);
         }
     }
-#if defined(QR_SPAN_ARMV6M)
-    if constexpr (kLevelLoop) hidden += ls.hidden;
-#endif
     return hidden;
 }
 

@@ -1,11 +1,12 @@
-// The Cortex-M0's assembly pixel loop (firmware/src/span_armv6m.h) against
-// the loop it replaces, run on the device (QEMU mps2-an385, M0 build): random
-// spans whose depth passes and fails and whose levels run below 0 and above
-// 255 on every channel, the clamps the bunny's frames never reach (its
-// levels stay within 18..182). Each span is drawn by both into copies of the
-// same buffers; the depth and colour buffers and the hidden fragments must be
-// equal, and every clamp must have been taken. Prints one line; the exit
-// status is 0 when all is equal.
+// The Cortex-M0's assembly span loop (firmware/src/span_armv6m.h: each span's
+// start from the barycentrics, then its pixels) against run_spans' C++ (Bary,
+// plane_at, the pixel loop and store of traverse.h), run on the device (QEMU
+// mps2-an385, M0 build): random triangles' spans whose depth passes and fails
+// and whose levels run below 0 and above 255 on every channel, the clamps the
+// bunny's frames never reach (its levels stay within 18..182). Both draw into
+// copies of the same buffers; the depth and colour buffers, the hidden and
+// the counted fragments must be equal, and every clamp must have been taken.
+// Prints one line; the exit status is 0 when all is equal.
 #include <stdint.h>
 
 #include "semihost.h"
@@ -30,9 +31,9 @@ uint32_t next() {  // xorshift32
     return g_state;
 }
 
-constexpr int kMaxSpan = 64;
-constexpr int32_t kColourOffset = 2 * 2 * kMaxSpan;  // the colour row after the depth row, in bytes
-uint16_t g_a[4 * kMaxSpan], g_b[4 * kMaxSpan];        // depth row, colour row (twice, for alignment)
+constexpr int kW = 64, kH = 8;                    // the target: kH rows of kW pixels
+constexpr int32_t kColourOffset = 2 * kW * kH;    // the colour buffer after the depth buffer, in bytes
+uint16_t g_a[2 * kW * kH], g_b[2 * kW * kH];      // depth buffer, then colour buffer
 
 // run_spans' loop for one span (traverse.h), with its store; counts the
 // shaded pixels' levels below 0 and above 255 per channel.
@@ -66,32 +67,60 @@ uint32_t step() {
     const uint32_t r = next();
     return (r & 3) == 0 ? 0 : static_cast<uint32_t>(static_cast<int32_t>(next() % (24u << 16)) - (12 << 16));
 }
+int32_t small(uint32_t bits) { return static_cast<int32_t>(next() % (2u << bits)) - (1 << bits); }  // (-2^bits, 2^bits)
 
 }  // namespace
 
 int main() {
-    constexpr int kSpans = 4000;
-    uint32_t pixels = 0, hidden = 0, low[3] = {0, 0, 0}, high[3] = {0, 0, 0}, mismatches = 0;
-    for (int s = 0; s < kSpans; ++s) {
-        const int n = 1 + static_cast<int>(next() % kMaxSpan);
-        for (int i = 0; i < 4 * kMaxSpan; ++i) g_a[i] = g_b[i] = static_cast<uint16_t>(next());
-        const uint32_t z = next(), dz = (next() & 1) ? next() >> 12 : 0u - (next() >> 12);
-        const uint32_t c[3] = {level(), level(), level()}, dc[3] = {step(), step(), step()};
-        const uint32_t want = reference(g_a, n, z, dz, c, dc, low, high);
-        qr::raster::LevelSteps k{dz, {dc[0], dc[1], dc[2]}, kColourOffset, 0, qr::kRgb565Tables.to6};
-        qr::raster::level_span(&k, g_b, g_b + n - 1, z, c[0], c[1], c[2]);
-        bool same = k.hidden == want;
-        for (int i = 0; i < 4 * kMaxSpan; ++i) same = same && g_a[i] == g_b[i];
+    using qr::raster::Bary;
+    using qr::raster::Plane;
+    using qr::raster::SpanStart;
+    constexpr int kTriangles = 1500;
+    uint32_t spans = 0, pixels = 0, hidden = 0, low[3] = {0, 0, 0}, high[3] = {0, 0, 0}, mismatches = 0;
+    for (int tri = 0; tri < kTriangles; ++tri) {
+        for (int i = 0; i < 2 * kW * kH; ++i) g_a[i] = g_b[i] = static_cast<uint16_t>(next());
+        // The barycentrics and planes within run_spans' ranges: (E >> shift) and
+        // inv below 2^16, |d| below 2^14, so l d fits as in setup.h.
+        qr::raster::Setup s{};
+        s.e[2] = static_cast<int32_t>(next()), s.e[0] = static_cast<int32_t>(next());
+        s.ex[2] = small(20), s.ey[2] = small(20), s.ex[0] = small(20), s.ey[0] = small(20);
+        s.l_shift = 16, s.l_inv = next() & 0xFFFF;
+        const Bary b(s);
+        Plane p[4];  // depth, then the levels
+        for (int k = 0; k < 4; ++k) {
+            p[k].base = static_cast<int32_t>(k == 0 ? next() : level());
+            p[k].d1 = small(13), p[k].d2 = small(13), p[k].row_shift = static_cast<int32_t>(next() % 16);
+            p[k].gx = k == 0 ? ((next() & 1) ? next() >> 12 : 0u - (next() >> 12)) : step();
+        }
+        SpanStart sp[kH];
+        const int n = 1 + static_cast<int>(next() % kH);
+        uint32_t want_hidden = 0, want_fragments = 0;
+        for (int k = 0; k < n; ++k) {
+            const int32_t x0 = static_cast<int32_t>(next() % kW), x1 = x0 + static_cast<int32_t>(next() % (kW - x0));
+            sp[k] = SpanStart{k, x0, x1};
+            const int32_t l1 = b.l1(x0, k), l2 = b.l2(x0, k);
+            const uint32_t c[3] = {qr::raster::plane_at(p[1], l1, l2), qr::raster::plane_at(p[2], l1, l2),
+                                   qr::raster::plane_at(p[3], l1, l2)};
+            const uint32_t dc[3] = {p[1].gx, p[2].gx, p[3].gx};
+            want_hidden += reference(g_a + k * kW + x0, x1 - x0 + 1, qr::raster::plane_at(p[0], l1, l2), p[0].gx, c, dc,
+                                     low, high);
+            want_fragments += static_cast<uint32_t>(x1 - x0 + 1);
+        }
+        qr::raster::LevelJob job{sp, n, &b, &p[0], &p[1], reinterpret_cast<uint8_t*>(g_b), 2 * kW, kColourOffset, 0, 7,
+                                 qr::kRgb565Tables.to5, qr::kRgb565Tables.to6};
+        qr::raster::level_spans(&job);
+        bool same = job.hidden == want_hidden && job.fragments == 7 + want_fragments;
+        for (int i = 0; i < 2 * kW * kH; ++i) same = same && g_a[i] == g_b[i];
         mismatches += same ? 0 : 1;
-        pixels += static_cast<uint32_t>(n), hidden += want;
+        spans += static_cast<uint32_t>(n), pixels += want_fragments, hidden += want_hidden;
     }
     bool clamps = true;
     for (int ch = 0; ch < 3; ++ch) clamps = clamps && low[ch] > 0 && high[ch] > 0;
     Text t;
-    t << "level_span: " << kSpans << " spans, " << pixels << " pixels, " << hidden << " hidden; shaded below 0 "
-      << low[0] << "/" << low[1] << "/" << low[2] << ", above 255 " << high[0] << "/" << high[1] << "/" << high[2]
-      << (mismatches == 0 && clamps ? ": all equal\n" : ": ");
-    if (mismatches) t << mismatches << " spans differ\n";
+    t << "level_spans: " << kTriangles << " triangles, " << spans << " spans, " << pixels << " pixels, " << hidden
+      << " hidden; shaded below 0 " << low[0] << "/" << low[1] << "/" << low[2] << ", above 255 " << high[0] << "/"
+      << high[1] << "/" << high[2] << (mismatches == 0 && clamps ? ": all equal\n" : ": ");
+    if (mismatches) t << mismatches << " triangles differ\n";
     else if (!clamps) t << "a clamp was not reached\n";
     semihost::write0(t.c_str());
     semihost::exit(mismatches == 0 && clamps ? 0 : 1);
