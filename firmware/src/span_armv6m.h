@@ -239,6 +239,112 @@ inline void level_spans(LevelJob* job) {
         : "r1", "r2", "r3", "r4", "r5", "r6", "r8", "r9", "r10", "r11", "r12", "cc", "memory");
 }
 
+// The same for a flat program (no varyings, one pixel value for the
+// triangle): each span's depth start, then the depth test and the store.
+// LevelJob's levels, to5 and to6 unused; `pixel` the value stored.
+inline void flat_spans(LevelJob* job, uint32_t pixel) {
+    register LevelJob* r0 __asm("r0") = job;
+    register uint32_t r1 __asm("r1") = pixel;
+    __asm volatile(
+        ".syntax unified\n\t"
+        // [sp] = job, [sp + 4] = the colour offset; the pixel value in r9,
+        // the depth's step in r8.
+        "push {r7, lr}\n\t"
+        "mov r9, r1\n\t"
+        "ldr r1, [r0, #28]\n\t"
+        "push {r0, r1}\n\t"
+        "ldr r1, [r0, #12]\n\t"
+        "ldr r2, [r1, #16]\n\t"
+        "mov r8, r2\n\t"
+        "20:\n\t"  // the next span: r2 y, r3 x0, r4 x1
+        "ldr r1, [r0, #0]\n\t"
+        "ldmia r1!, {r2, r3, r4}\n\t"
+        "str r1, [r0, #0]\n\t"
+        "subs r5, r4, r3\n\t"
+        "adds r5, #1\n\t"
+        "ldr r6, [r0, #36]\n\t"
+        "adds r6, r6, r5\n\t"
+        "str r6, [r0, #36]\n\t"
+        "ldr r5, [r0, #24]\n\t"  // its row, its last pixel (r12) and its first (r5)
+        "muls r5, r2\n\t"
+        "ldr r6, [r0, #20]\n\t"
+        "adds r5, r5, r6\n\t"
+        "lsls r4, r4, #1\n\t"
+        "adds r4, r4, r5\n\t"
+        "mov r12, r4\n\t"
+        "lsls r6, r3, #1\n\t"
+        "adds r5, r5, r6\n\t"
+        "ldr r1, [r0, #8]\n\t"  // l1 in r4, l2 in r6, as level_spans
+        "ldr r4, [r1, #4]\n\t"
+        "muls r4, r3\n\t"
+        "ldr r6, [r1, #8]\n\t"
+        "muls r6, r2\n\t"
+        "adds r4, r4, r6\n\t"
+        "ldr r6, [r1, #0]\n\t"
+        "adds r4, r4, r6\n\t"
+        "ldr r6, [r1, #24]\n\t"
+        "lsrs r4, r6\n\t"
+        "ldr r7, [r1, #28]\n\t"
+        "muls r4, r7\n\t"
+        "lsrs r4, r4, #15\n\t"
+        "ldr r6, [r1, #16]\n\t"
+        "muls r6, r3\n\t"
+        "ldr r3, [r1, #20]\n\t"
+        "muls r3, r2\n\t"
+        "adds r6, r6, r3\n\t"
+        "ldr r3, [r1, #12]\n\t"
+        "adds r6, r6, r3\n\t"
+        "ldr r3, [r1, #24]\n\t"
+        "lsrs r6, r3\n\t"
+        "muls r6, r7\n\t"
+        "lsrs r6, r6, #15\n\t"
+        "ldr r1, [r0, #12]\n\t"  // the depth's start in r1
+        "ldr r2, [r1, #4]\n\t"
+        "muls r2, r4\n\t"
+        "ldr r3, [r1, #8]\n\t"
+        "muls r3, r6\n\t"
+        "adds r2, r2, r3\n\t"
+        "ldr r3, [r1, #12]\n\t"
+        "asrs r2, r3\n\t"
+        "ldr r3, [r1, #0]\n\t"
+        "adds r1, r2, r3\n\t"
+        "ldr r4, [sp, #4]\n\t"  // r4 the colour offset, r5 the depth pointer
+        "mov r2, r9\n\t"        // r2 the pixel
+        "1:\n\t"
+        "ldrh r6, [r5]\n\t"
+        "lsrs r7, r1, #14\n\t"
+        "cmp r7, r6\n\t"
+        "bhs 5f\n\t"
+        "strh r7, [r5]\n\t"
+        "strh r2, [r5, r4]\n\t"
+        "9:\n\t"
+        "add r1, r8\n\t"
+        "adds r5, #2\n\t"
+        "cmp r5, r12\n\t"
+        "bls 1b\n\t"
+        "ldr r0, [sp]\n\t"  // the spans left
+        "ldr r1, [r0, #4]\n\t"
+        "subs r1, #1\n\t"
+        "str r1, [r0, #4]\n\t"
+        "bne 20b\n\t"
+        "b 10f\n\t"
+        "5:\n\t"  // hidden
+        "ldr r6, [sp]\n\t"
+        "ldr r7, [r6, #32]\n\t"
+        "adds r7, #1\n\t"
+        "str r7, [r6, #32]\n\t"
+        "b 9b\n\t"
+        "10:\n\t"
+        "add sp, #8\n\t"
+        "pop {r6, r7}\n\t"  // the saved r7 and lr
+        "mov lr, r7\n\t"
+        "mov r7, r6\n\t"
+        ".syntax divided\n\t"  // GCC's mode for inline asm
+        : "+l"(r0), "+l"(r1)
+        :
+        : "r2", "r3", "r4", "r5", "r6", "r8", "r9", "r10", "r11", "r12", "cc", "memory");
+}
+
 }  // namespace raster
 }  // namespace qr
 #endif

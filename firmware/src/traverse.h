@@ -161,6 +161,16 @@ uint32_t run_spans(const SpanStart* __restrict sp, int count, const Bary& bary, 
         fragments = job.fragments;
         return job.hidden;
     }
+    if constexpr (kFlat) {  // and a flat program's: the depth's starts and the pixels
+        if (count <= 0) return 0;
+        LevelJob job{sp, count, &b, &dp, nullptr, reinterpret_cast<uint8_t*>(depth_base), 2 * width,
+                     static_cast<int32_t>(colour_from_depth), 0, fragments, nullptr, nullptr};
+        uint16_t value;
+        __builtin_memcpy(&value, &flat, 2);
+        flat_spans(&job, value);
+        fragments = job.fragments;
+        return job.hidden;
+    }
 #endif
     for (; count > 0; --count, ++sp) {
         const int32_t y = sp->y, x0 = sp->x0, x1 = sp->x1;
