@@ -56,6 +56,22 @@ TEST(MulHi, PartialProductsAreExact) {
     for (int i = 0; i < 1000000; ++i) check(rng(), rng());
 }
 
+// The two-product form for a 16-bit operand (ARMv6-M) against the 64-bit
+// product: every b below 2^16 against edge values of a, and at random.
+TEST(MulHi, SixteenBitOperandInTwoProducts) {
+    const uint32_t edges[] = {0u, 1u, 0xFFFFu, 0x10000u, 0x7FFFFFFFu, 0x80000000u, 0xFFFF0000u, 0xFFFFFFFEu, 0xFFFFFFFFu};
+    for (uint32_t b = 0; b < (1u << 16); ++b)
+        for (uint32_t a : edges) {
+            ASSERT_EQ(qr::umul_hi_u16_parts(a, b), uint32_t((uint64_t(a) * b) >> 32)) << a << " * " << b;
+            ASSERT_EQ(qr::umul_hi_u16(a, b), uint32_t((uint64_t(a) * b) >> 32)) << a << " * " << b;
+        }
+    std::mt19937 rng(4);
+    for (int i = 0; i < 1000000; ++i) {
+        const uint32_t a = rng(), b = rng() >> 16;
+        ASSERT_EQ(qr::umul_hi_u16_parts(a, b), uint32_t((uint64_t(a) * b) >> 32)) << a << " * " << b;
+    }
+}
+
 // The ARMv6-M count of leading zeros (no CLZ instruction there) against the
 // builtin: every power of two, each with every lower bit pattern of its top
 // 12 bits, and at random; 0 gives 32.
@@ -112,6 +128,23 @@ TEST(Recip, RelativeErrorForEveryMagnitude) {
         for (int i = 0; i < 20000; ++i) check((1ull << bits) | (rng() & ((1ull << bits) - 1)));
     EXPECT_LT(worst, std::ldexp(1.0, -29.9));
     EXPECT_GT(worst, std::ldexp(1.0, -33.0));  // the bound describes the arithmetic, not far above it
+}
+
+// ARMv6-M's recip (recip_halves: 16-bit halves, a two-product correction
+// in the second step) gives recip's bits: every d to 2^20, every 64th
+// normalised mantissa (d in [2^31, 2^32), which fixes every other d's
+// result up to the shift), their neighbours, and at random. (Checked once
+// over all 2^31 mantissas as well: no difference.)
+TEST(Recip, HalvesFormGivesTheSameBits) {
+    auto check = [](uint32_t d) {
+        const qr::Recip a = qr::recip(d), b = qr::recip_halves(d);
+        ASSERT_EQ(a.m, b.m) << d;
+        ASSERT_EQ(a.shift, b.shift) << d;
+    };
+    for (uint32_t d = 1; d <= (1u << 20); ++d) check(d);
+    for (uint64_t d = 1ull << 31; d < (1ull << 32); d += 64) check(uint32_t(d)), check(uint32_t(d + 1)), check(uint32_t(d + 63));
+    std::mt19937 rng(13);
+    for (int i = 0; i < 2000000; ++i) check(1 + (rng() >> (rng() % 32)));
 }
 
 TEST(Recip, MulRecipRoundsTheQuotient) {

@@ -57,6 +57,7 @@ constexpr RsqrtTable kRsqrt = make_rsqrt_table();
 
 }  // namespace
 
+#if !defined(__ARM_ARCH_6M__)
 Recip recip(uint32_t d) {
     const int e = clz32(d);
     const uint32_t dn = d << e;  // x = dn / 2^32 in [1/2, 1)
@@ -74,6 +75,37 @@ Recip recip(uint32_t d) {
     if (y < 0x80000000u) y = 0x80000000u;  // x just below 1: keep the mantissa normalised
     return {y, 63 - e};
 }
+#endif
+
+// The same steps in the products of ARMv6-M (umul_hi_parts), with the
+// correction y c / 2^32 of the second step in two products instead of four
+// when c = 2^32 |1 - x y| < 2^16: nearly always, as the first step leaves
+// x y within about 2^-18 of 1 (tested; the four-product form otherwise).
+namespace {
+inline uint32_t newton_step(uint32_t dn, uint32_t y, bool small_c) {
+    const uint32_t p = umul_hi_parts(dn, y);
+    const bool below = p <= 0x80000000u;
+    const uint32_t c = (below ? 0x80000000u - p : p - 0x80000000u) << 1;
+    const uint32_t h = small_c && c < (1u << 16) ? umul_hi_u16_parts(y, c) : umul_hi_parts(y, c);
+    if (below) return y + h < y ? 0xFFFFFFFFu : y + h;
+    return y - h;
+}
+
+inline Recip recip_by_halves(uint32_t d) {
+    const int e = clz32(d);
+    const uint32_t dn = d << e;
+    uint32_t y = kRecip.y[(dn >> 23) & 0xFFu];
+    y = newton_step(dn, y, false);
+    y = newton_step(dn, y, true);
+    if (y < 0x80000000u) y = 0x80000000u;
+    return {y, 63 - e};
+}
+}  // namespace
+
+Recip recip_halves(uint32_t d) { return recip_by_halves(d); }
+#if defined(__ARM_ARCH_6M__)
+Recip recip(uint32_t d) { return recip_by_halves(d); }
+#endif
 
 Recip recip(uint64_t d) {
     if ((d >> 32) == 0) return recip(static_cast<uint32_t>(d));

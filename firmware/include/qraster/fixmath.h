@@ -56,19 +56,45 @@ inline int clz64(uint64_t v) {
     return hi ? clz32(hi) : 32 + clz32(static_cast<uint32_t>(v));
 }
 
+// The low half of a word. ARMv6-M has UXTH, but GCC forms an AND with
+// 0xFFFF there from two shifts: one instruction instead of two.
+inline uint32_t lo16(uint32_t v) {
+#if defined(__ARM_ARCH_6M__) && defined(__GNUC__)
+    uint32_t r;
+    __asm__("uxth %0, %1" : "=l"(r) : "l"(v));
+    return r;
+#else
+    return v & 0xFFFFu;
+#endif
+}
+
 // floor(a * b / 2^32), exact. One UMULL on ARMv7-M and hosts; four 16x16
-// products on ARMv6-M.
+// products on ARMv6-M, the middle terms added with their carries in two
+// sums that cannot overflow (each at most (2^16 - 1)^2 + 2^16 - 1).
 inline uint32_t umul_hi_parts(uint32_t a, uint32_t b) {
-    const uint32_t al = a & 0xFFFFu, ah = a >> 16, bl = b & 0xFFFFu, bh = b >> 16;
-    const uint32_t ll = al * bl, lh = al * bh, hl = ah * bl;
-    const uint32_t mid = (ll >> 16) + (lh & 0xFFFFu) + (hl & 0xFFFFu);
-    return ah * bh + (lh >> 16) + (hl >> 16) + (mid >> 16);
+    const uint32_t al = lo16(a), ah = a >> 16, bl = lo16(b), bh = b >> 16;
+    const uint32_t t = al * bh + ((al * bl) >> 16);
+    const uint32_t u = ah * bl + lo16(t);
+    return ah * bh + (t >> 16) + (u >> 16);
+}
+// floor(a * b / 2^32) for b < 2^16, exact, in two 16x32 products:
+// ah b + ((al b) >> 16) is at most (2^16 - 1)^2 + 2^16 - 1.
+inline uint32_t umul_hi_u16_parts(uint32_t a, uint32_t b) {
+    return (((lo16(a) * b) >> 16) + (a >> 16) * b) >> 16;
 }
 inline uint32_t umul_hi(uint32_t a, uint32_t b) {
 #if defined(__ARM_ARCH_6M__)
     return umul_hi_parts(a, b);
 #else
     return static_cast<uint32_t>((static_cast<uint64_t>(a) * b) >> 32);
+#endif
+}
+// umul_hi for b < 2^16 (the caller's bound): two products on ARMv6-M.
+inline uint32_t umul_hi_u16(uint32_t a, uint32_t b) {
+#if defined(__ARM_ARCH_6M__)
+    return umul_hi_u16_parts(a, b);
+#else
+    return umul_hi(a, b);
 #endif
 }
 // floor(a * b / 2^32) for signed a, b, exact (arithmetic shift of the 64-bit product).
@@ -93,6 +119,9 @@ struct Recip {
 };
 Recip recip(uint32_t d);  // d > 0
 Recip recip(uint64_t d);  // d > 0 (the top 32 significant bits of d)
+// recip(uint32_t) in the products ARMv6-M has (32x32->32 on 16-bit halves):
+// the same bits as recip on every target, and what recip is on ARMv6-M.
+Recip recip_halves(uint32_t d);  // d > 0
 
 // round(v / (d * 2^extra)) for the Recip of d, |v| < 2^62, extra >= 0. 64-bit:
 // for per-frame code and the rare paths (large or clipped triangles).
