@@ -171,6 +171,22 @@ TEST(Recip, Q30OfEverySmallInput) {
     EXPECT_LT(worst, std::ldexp(1.0, -14.9));
 }
 
+// The normalised form: every input in [2^14, 2^15) gives a result in
+// [2^15, 2^16) (what triangle setup relies on instead of counting its
+// bits), and recip_q30 of every a is it shifted back.
+TEST(Recip, Q30NormalisedFormHasSixteenBits) {
+    for (uint32_t an = 1u << 14; an < (1u << 15); ++an) {
+        const uint32_t y = qr::recip_q30_norm(an);
+        ASSERT_GE(y, 1u << 15) << an;
+        ASSERT_LT(y, 1u << 16) << an;
+    }
+    for (uint32_t a = 1; a < (1u << 15); ++a) {
+        int up = 0;
+        while ((a << up) < (1u << 14)) ++up;
+        ASSERT_EQ(qr::recip_q30(a), qr::recip_q30_norm(a << up) << up) << a;
+    }
+}
+
 // 1/sqrt(x): a seed within 2^-9, one Newton step (1.5 * 2^-18) in products
 // whose operands are cut to 16 bits (four truncations of 2^-16 each): below
 // 2^-13.9 over a dense sweep of [2^30, 2^32).

@@ -25,19 +25,6 @@ constexpr RecipTable make_recip_table() {
 }
 constexpr RecipTable kRecip = make_recip_table();
 
-// 2^30 / c for c the centre of [2^14 + 64 i, 2^14 + 64 (i + 1)): within 2^-9.
-struct Recip15Table {
-    uint16_t y[256];
-};
-constexpr Recip15Table make_recip15_table() {
-    Recip15Table t{};
-    for (uint32_t i = 0; i < 256; ++i) {
-        const uint32_t y = static_cast<uint32_t>((1ull << 31) / (2 * ((1u << 14) + 64 * i) + 64));
-        t.y[i] = static_cast<uint16_t>(y > 0xFFFF ? 0xFFFF : y);
-    }
-    return t;
-}
-constexpr Recip15Table kRecip15 = make_recip15_table();
 
 // Seeds of 1/sqrt(x), Q15, for x = v / 2^32 in [1/4, 1) by its top 8 bits
 // (v >> 24 in [64, 256)): at the centre of each interval.
@@ -117,12 +104,7 @@ Recip recip(uint64_t d) {
 uint32_t recip_q30(uint32_t a) {
     // a << up in [2^14, 2^15); 2^30 / a = (2^30 / (a << up)) << up.
     const int up = clz32(a) - 17;
-    const uint32_t an = a << up;
-    const uint32_t y0 = kRecip15.y[(an >> 6) - 256];  // (2^15, 2^16]
-    // y <- y (2 - a y / 2^30): a y0 < 2^31, the correction below 2^23.
-    const int32_t e = static_cast<int32_t>((1u << 30) - an * y0);
-    const uint32_t y = y0 + static_cast<uint32_t>((static_cast<int32_t>(y0) * (e >> 8)) >> 22);
-    return y << up;
+    return recip_q30_norm(a << up) << up;
 }
 
 uint32_t rsqrt_q15(uint32_t x) {

@@ -67,7 +67,12 @@ bool setup_triangle(Corner c[3], int rows_lo, int rows_hi, int width, Setup& s, 
     // with area2 >> l_shift below 2^15 and l_inv = 2^30 / (area2 >> l_shift).
     const int alen = (area2 >> 32) ? 64 - clz32(static_cast<uint32_t>(area2 >> 32)) : 32 - clz32(static_cast<uint32_t>(area2));
     s.l_shift = alen > 15 ? alen - 15 : 0;
-    const uint32_t li = recip_q30(static_cast<uint32_t>(area2 >> s.l_shift));
+    // recip_q30(area2 >> l_shift) from what is known: area2 >> l_shift has
+    // alen - l_shift bits, so `ua` normalises it into [2^14, 2^15), and the
+    // reciprocal there, y, has 16 bits: no count of leading zeros of either.
+    const int ua = 15 - (alen - s.l_shift);
+    const uint32_t y = recip_q30_norm(static_cast<uint32_t>(area2 >> s.l_shift) << ua);
+    const uint32_t li = y << ua;
     s.l_inv = li;
     // dl1/dx = ex[2] / area2 = ex[2] l_inv 2^-(30 + l_shift), likewise dl2/dx
     // with ex[0]: both as 14-bit mantissas with one exponent.
@@ -78,15 +83,14 @@ bool setup_triangle(Corner c[3], int rows_lo, int rows_hi, int width, Setup& s, 
         s.a_exp = 0;
         return true;
     }
-    const int up = clz32(m) - 17;                      // |n << up| < 2^15
-    const int lb = 32 - clz32(li) - 16;                // li >> lb < 2^16
-    const uint32_t lin = lb > 0 ? li >> lb : li;
-    const int32_t p1 = (up >= 0 ? n1 * (1 << up) : n1 >> -up) * static_cast<int32_t>(lin);  // |p| < 2^31
-    const int32_t p2 = (up >= 0 ? n2 * (1 << up) : n2 >> -up) * static_cast<int32_t>(lin);
-    // n / area2 = p 2^(lb - up - 30 - l_shift); keep 14 bits: a = p >> 17.
+    const int up = clz32(m) - 17;  // |n << up| < 2^15
+    // li >> ua = y < 2^16 (li's top 16 bits)
+    const int32_t p1 = (up >= 0 ? n1 * (1 << up) : n1 >> -up) * static_cast<int32_t>(y);  // |p| < 2^31
+    const int32_t p2 = (up >= 0 ? n2 * (1 << up) : n2 >> -up) * static_cast<int32_t>(y);
+    // n / area2 = p 2^(ua - up - 30 - l_shift); keep 14 bits: a = p >> 17.
     s.a1 = p1 >> 17;
     s.a2 = p2 >> 17;
-    s.a_exp = up + 13 + s.l_shift - (lb > 0 ? lb : 0);
+    s.a_exp = up + 13 + s.l_shift - ua;
     return true;
 }
 

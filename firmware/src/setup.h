@@ -115,8 +115,8 @@ inline void make_planes(const Setup& s, const int32_t* const v[3], int first, Pl
         d1[j] = v1[j] - v0[j], d2[j] = v2[j] - v0[j];
         m |= static_cast<uint32_t>(d1[j] < 0 ? -d1[j] : d1[j]) | static_cast<uint32_t>(d2[j] < 0 ? -d2[j] : d2[j]);
     }
-    const int len = bit_length(m);
-    const int shift = len > 15 ? len - 15 : 0;  // <= 15
+    const uint32_t top = m >> 15;  // bit_length(m) - 15 bits above 15, if any: no count for m < 2^15
+    const int shift = top ? 32 - clz32(top) : 0;  // <= 15
     const int gs = shift - s.a_exp;
     const int32_t a1 = s.a1, a2 = s.a2;
     for (int j = 0; j < kCount; ++j) {

@@ -37,9 +37,13 @@ constexpr Clz8Table make_clz8_table() {
 }
 inline constexpr Clz8Table kClz8 = make_clz8_table();
 inline int clz32_soft(uint32_t v) {
+    // Tested as shifted values (a shift sets the flags on ARMv6-M), not
+    // compared with 2^16, 2^8 (constants it builds in two instructions).
     int n = 24;
-    if (v >= (1u << 16)) v >>= 16, n -= 16;
-    if (v >= (1u << 8)) v >>= 8, n -= 8;
+    uint32_t t = v >> 16;
+    if (t) v = t, n = 8;
+    t = v >> 8;
+    if (t) v = t, n -= 8;
     return n + kClz8.n[v];
 }
 // Leading zeros of a non-zero value. ARMv6-M has no CLZ instruction, where
@@ -154,9 +158,33 @@ inline uint32_t div_by_recip(uint32_t a, int sh, uint32_t d, Recip rd) {
     return q;
 }
 
-// 2^30 / a for a in [1, 2^15), relative error below 2^-14.9: a 256-entry seed
-// table and one Newton step in 32-bit products (the per-triangle reciprocal
-// of the rasterizer's normalised area).
+// 2^30 / c for c the centre of [2^14 + 64 i, 2^14 + 64 (i + 1)): within 2^-9.
+struct Recip15Table {
+    uint16_t y[256];
+};
+constexpr Recip15Table make_recip15_table() {
+    Recip15Table t{};
+    for (uint32_t i = 0; i < 256; ++i) {
+        const uint32_t y = static_cast<uint32_t>((1ull << 31) / (2 * ((1u << 14) + 64 * i) + 64));
+        t.y[i] = static_cast<uint16_t>(y > 0xFFFF ? 0xFFFF : y);
+    }
+    return t;
+}
+inline constexpr Recip15Table kRecip15 = make_recip15_table();
+
+// 2^30 / a for a in [2^14, 2^15): a seed from the table and one Newton step
+// in 32-bit products; the result lies in [2^15, 2^16) (every input:
+// tests/test_fixmath), so a caller that knows a's normalisation knows the
+// result's too.
+inline uint32_t recip_q30_norm(uint32_t an) {
+    const uint32_t y0 = kRecip15.y[(an >> 6) - 256];  // (2^15, 2^16]
+    // y <- y (2 - a y / 2^30): a y0 < 2^31, the correction below 2^23.
+    const int32_t e = static_cast<int32_t>((1u << 30) - an * y0);
+    return y0 + static_cast<uint32_t>((static_cast<int32_t>(y0) * (e >> 8)) >> 22);
+}
+
+// 2^30 / a for a in [1, 2^15), relative error below 2^-14.9:
+// recip_q30_norm of a normalised into [2^14, 2^15), shifted back.
 uint32_t recip_q30(uint32_t a);
 
 // 1/sqrt(x) for x in [2^30, 2^32) (x = x / 2^32 in [1/4, 1)) as Q15 in
