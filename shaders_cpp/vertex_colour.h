@@ -117,11 +117,23 @@ struct ColourTriangle {
             }
         // rho = (w_max - w_min) / w_min: the spread of the weights r_k = w_0 / w_k.
         int32_t wmin = t.w[0], wmax = t.w[0];
-        for (int k = 1; k < 3; ++k) wmin = t.w[k] < wmin ? t.w[k] : wmin, wmax = t.w[k] > wmax ? t.w[k] : wmax;
+        int kmin = 0;
+        for (int k = 1; k < 3; ++k) {
+            if (t.w[k] < wmin) wmin = t.w[k], kmin = k;
+            wmax = t.w[k] > wmax ? t.w[k] : wmax;
+        }
         // Affine when dmax rho / 2 <= tol (Q16 levels), in 32 bits: dmax in
         // quarter levels (2^14) and w cut to 15 bits, both rounded up.
         constexpr uint32_t kTol = static_cast<uint32_t>(QR_AFFINE_COLOUR_MILLI) * 65536u / 1000u;
+#if defined(__ARM_ARCH_6M__)
+        // wmin's bit length without a count (no CLZ there): the corner's
+        // rw_shift is 31 + bit_length(w).
+        const int rs = t.rw_shift[kmin];
+        const int ws = rs > 46 ? rs - 46 : 0;  // wmin >> ws < 2^15
+#else
+        (void)kmin;
         const int ws = wmin >= (1 << 15) ? 17 - clz32(static_cast<uint32_t>(wmin)) : 0;  // wmin >> ws < 2^15
+#endif
         const uint32_t spread = (static_cast<uint32_t>(wmax - wmin) >> ws) + 1;
         if (spread < (1u << 15) &&
             ((static_cast<uint32_t>(dmax) >> 14) + 1) * spread <= ((2 * kTol) >> 14) * (static_cast<uint32_t>(wmin) >> ws)) {
