@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "firmware/src/vertex.h"
 #include "pow_table_gen.h"
 #include "qraster/fixmath.h"
 #include "qraster/framebuffer.h"
@@ -234,6 +235,39 @@ TEST(Normalize, ExtremeComponents) {
         const double len = std::sqrt(double(u.x) * u.x + double(u.y) * u.y + double(u.z) * u.z) / 16384.0;
         EXPECT_NEAR(len, 1.0, std::ldexp(1.0, -12.8) * 3) << v.x << "," << v.y << "," << v.z;
     }
+}
+
+// The projection's x and y (vertex.h): the form without the normalisation
+// of x (kshift 34..62, every vertex of the default scenes) against the
+// normalised one, project_axis, for every magnitude of x and kshift, k
+// anywhere in [2^30, 2^32) (the product of two mantissas), and at the edges
+// where the rounding shift reaches 31 or 0.
+TEST(Projection, UnnormalisedAxisGivesTheSameBits) {
+    std::mt19937 rng(17);
+    auto check = [](int32_t x, int32_t kp, int kshift) {
+        bool wa = false, wb = false;
+        const int32_t a = qr::vertex::project_axis(x, kp, kshift, wa);
+        const int32_t b = qr::vertex::project_axis_unnormalised(x, kp, kshift, wb);
+        ASSERT_EQ(a, b) << x << " " << kp << " " << kshift;
+        ASSERT_EQ(wa, wb) << x << " " << kp << " " << kshift;
+    };
+    for (int kshift = 34; kshift <= 62; ++kshift)
+        for (int bits = 0; bits <= 31; ++bits)
+            for (int i = 0; i < 2000; ++i) {
+                const int32_t kp = int32_t((1u << 29) + (rng() >> 2));
+                const uint32_t mag = bits == 0 ? 0u : bits == 31 ? 0x7FFFFFFFu - (rng() >> 1) : (1u << (bits - 1)) + (rng() & ((1u << (bits - 1)) - 1));
+                check(int32_t(mag), kp, kshift);
+                check(-int32_t(mag), kp, kshift);
+            }
+    for (int kshift = 34; kshift <= 62; ++kshift)
+        for (const int32_t kp : {int32_t(1u << 29), int32_t(0x7FFFFFFFu)})
+            for (const int32_t x : {0, 1, -1, 2, -2, 3, -3, INT32_MAX, -INT32_MAX, int32_t(1u << 30), -int32_t(1u << 30)}) {
+                check(x, kp, kshift);
+                if (kshift - 33 < 31) {
+                    const int32_t edge = int32_t(1u << (kshift - 33));
+                    for (const int32_t d : {-1, 0, 1}) check(edge + d, kp, kshift), check(-(edge + d), kp, kshift);
+                }
+            }
 }
 
 class PowTable : public ::testing::TestWithParam<double> {};

@@ -91,6 +91,43 @@ DepthRange depth_range(const FixedScene& s, const SceneGraph& g);
 View make_view(const FixedScene& s, const FixedMesh& m, const SceneGraph& g, const DepthRange& depth, int width,
                int height);
 
+// f x / w in sub-pixels for f / w = 2 kp 2^-kshift (out of line: project's
+// rare path, for a kshift outside 34..62 or a saturating x): x normalised to 31 bits,
+// its product with kp rounded; saturated (and `wide` set) where it passes
+// 2^31, far outside the guard band, so that the outcode stays right.
+__attribute__((noinline)) inline int32_t project_axis(int32_t x, int32_t kp, int kshift, bool& wide) {
+    const uint32_t ax = static_cast<uint32_t>(x < 0 ? -static_cast<int64_t>(x) : x);
+    if (ax == 0) return 0;
+    const int up = clz32(ax) - 1;  // |x << up| in [2^30, 2^31)
+    const int32_t p = smul_hi(x * (1 << up), kp);  // x k / 2^33 scaled
+    // x f / w = p 2^(33 - up - kshift)
+    const int e = kshift + up - 33;  // right shift
+    if (e >= 31) return p < 0 ? -1 : 0;
+    if (e > 0) return (p + (1 << (e - 1))) >> e;
+    // f x / w at least 2^31 >> -e sub-pixels away from the centre: far
+    // outside the guard band, so saturating keeps the outcode right.
+    wide = true;
+    const uint32_t ap = static_cast<uint32_t>(p < 0 ? -static_cast<int64_t>(p) : p);
+    const bool fits = -e < 31 && ap < (0x80000000u >> -e);
+    return fits ? p * (1 << -e) : (p > 0 ? INT32_MAX : (p < 0 ? INT32_MIN : 0));
+}
+
+// project_axis for kshift in 34..62 without normalising x. project_axis
+// rounds p = smul_hi(x 2^up, kp) by e = kshift + up - 33; for 0 < e < 31
+// that is floor((x kp 2^up + 2^(31 + e)) / 2^(32 + e)) (the floors nest) =
+// floor((x kp + 2^(kshift - 2)) / 2^(kshift - 1)) whatever up is:
+// (smul_hi(x, kp) + 2^(lo - 1)) >> lo with lo = kshift - 33, and no count of
+// leading zeros. As e = kshift - 2 - bit_length(|x|), e >= 31 is |x| < 2^lo
+// (project_axis gives x's sign) and e <= 0 is |x| >= 2^(kshift - 3), only
+// possible for kshift = 34 (project_axis itself).
+inline int32_t project_axis_unnormalised(int32_t x, int32_t kp, int kshift, bool& wide) {
+    const int lo = kshift - 33;  // 1..29
+    const uint32_t ax = static_cast<uint32_t>(x < 0 ? -static_cast<int64_t>(x) : x);
+    if ((ax >> lo) == 0) return x < 0 ? -1 : 0;
+    if (kshift > 34 || ax < 0x80000000u) return (smul_hi(x, kp) + (1 << (lo - 1))) >> lo;
+    return project_axis(x, kp, kshift, wide);
+}
+
 // Camera space to the record: outcode, and for a vertex inside every clip
 // plane the projection (rounded to the sub-pixel grid) and the depth.
 inline void project(const View& v, Vec3i c, Record& r) {
@@ -113,33 +150,26 @@ inline void project(const View& v, Vec3i c, Record& r) {
     // f x / w: k = f / w as a mantissa, x normalised so the product keeps 30 bits.
     const uint32_t k = umul_hi(v.focal.m, rw.m);  // f/w = k 2^(32 + e_f - shift)
     const int kshift = rw.shift - 32 - v.focal.e;  // f/w = k 2^-kshift
+    const int32_t kp = static_cast<int32_t>(k >> 1);
     int32_t s[2];
     const int32_t xy[2] = {c.x, -c.y};
-    for (int a = 0; a < 2; ++a) {
-        const int32_t x = xy[a];
-        const uint32_t ax = static_cast<uint32_t>(x < 0 ? -static_cast<int64_t>(x) : x);
-        if (ax == 0) {
-            s[a] = 0;
-            continue;
-        }
-        const int up = clz32(ax) - 1;  // |x << up| in [2^30, 2^31)
-        const int32_t p = smul_hi(x * (1 << up), static_cast<int32_t>(k >> 1));  // x k / 2^33 scaled
-        // x f / w = p 2^(33 - up - kshift)
-        const int e = kshift + up - 33;  // right shift
-        if (e >= 31) {
-            s[a] = p < 0 ? -1 : 0;
-        } else if (e > 0) {
-            s[a] = (p + (1 << (e - 1))) >> e;
-        } else {
-            // f x / w at least 2^31 >> -e sub-pixels away from the centre: far
-            // outside the guard band, so saturating keeps the outcode right.
-            const uint32_t ap = static_cast<uint32_t>(p < 0 ? -static_cast<int64_t>(p) : p);
-            const bool fits = -e < 31 && ap < (0x80000000u >> -e);
-            s[a] = fits ? p * (1 << -e) : (p > 0 ? INT32_MAX : (p < 0 ? INT32_MIN : 0));
-        }
+    bool wide = false;  // a coordinate saturated: the centre's add may overflow
+    if (kshift >= 34 && kshift <= 62) {
+        s[0] = project_axis_unnormalised(xy[0], kp, kshift, wide);
+        s[1] = project_axis_unnormalised(xy[1], kp, kshift, wide);
+    } else {
+        s[0] = project_axis(xy[0], kp, kshift, wide);
+        s[1] = project_axis(xy[1], kp, kshift, wide);
     }
-    r.x = s[0] > INT32_MAX - v.cx ? INT32_MAX : (s[0] < INT32_MIN + v.cx ? INT32_MIN : v.cx + s[0]);
-    r.y = s[1] > INT32_MAX - v.cy ? INT32_MAX : (s[1] < INT32_MIN + v.cy ? INT32_MIN : v.cy + s[1]);
+    // Unsaturated, |s| < 2^30 and the centre below 2^18: the sum fits.
+    static_assert(static_cast<int64_t>(kMaxTargetSize) * kHalf < (1 << 29), "the centre plus an unsaturated offset fits int32");
+    if (!wide) {
+        r.x = v.cx + s[0];
+        r.y = v.cy + s[1];
+    } else {
+        r.x = s[0] > INT32_MAX - v.cx ? INT32_MAX : (s[0] < INT32_MIN + v.cx ? INT32_MIN : v.cx + s[0]);
+        r.y = s[1] > INT32_MAX - v.cy ? INT32_MAX : (s[1] < INT32_MIN + v.cy ? INT32_MIN : v.cy + s[1]);
+    }
     if (v.outcodes) {
         code |= r.x < v.guard_lo_x ? 2u : 0u;
         code |= r.x > v.guard_hi_x ? 4u : 0u;
