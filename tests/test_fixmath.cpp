@@ -41,16 +41,20 @@ TEST(ColourStore, Rgb565IsTheRoundedRgb888Value) {
 }
 
 // The exact high words every 32-bit target computes alike: the ARMv6-M
-// form (four 16x16 products) against the 64-bit product, at the edges of the
-// range and at random.
+// forms (four 16x16 products; signed halves for smul_hi) against the 64-bit
+// product, at the edges of the range (each half at its extremes) and at
+// random.
 TEST(MulHi, PartialProductsAreExact) {
     std::mt19937 rng(3);
-    const uint32_t edges[] = {0u, 1u, 2u, 0x7FFFu, 0x8000u, 0xFFFFu, 0x10000u, 0x7FFFFFFFu, 0x80000000u, 0xFFFFFFFFu};
+    const uint32_t edges[] = {0u,          1u,          2u,          0x7FFFu,     0x8000u,     0xFFFFu,     0x10000u,
+                              0x17FFFu,    0x7FFF0000u, 0x7FFF8000u, 0x7FFFFFFFu, 0x80000000u, 0x80008000u, 0x8000FFFFu,
+                              0xFFFF0000u, 0xFFFF8000u, 0xFFFFFFFEu, 0xFFFFFFFFu};
     auto check = [](uint32_t a, uint32_t b) {
         ASSERT_EQ(qr::umul_hi_parts(a, b), uint32_t((uint64_t(a) * b) >> 32)) << a << " * " << b;
         ASSERT_EQ(qr::umul_hi(a, b), uint32_t((uint64_t(a) * b) >> 32));
         const int32_t sa = int32_t(a), sb = int32_t(b);
         ASSERT_EQ(qr::smul_hi(sa, sb), int32_t((int64_t(sa) * sb) >> 32)) << sa << " * " << sb;
+        ASSERT_EQ(qr::smul_hi_parts(sa, sb), int32_t((int64_t(sa) * sb) >> 32)) << sa << " * " << sb;
     };
     for (uint32_t a : edges)
         for (uint32_t b : edges) check(a, b);

@@ -102,12 +102,19 @@ inline uint32_t umul_hi_u16(uint32_t a, uint32_t b) {
 #endif
 }
 // floor(a * b / 2^32) for signed a, b, exact (arithmetic shift of the 64-bit product).
+// ARMv6-M: signed high halves (a >> 16, |.| <= 2^15) and unsigned low ones,
+// so every partial product and both carry sums fit int32 (al bh + 2^16 - 1
+// and ah bl + 2^16 - 1 lie in (-2^31, 2^31)) and no sign correction follows.
+inline int32_t smul_hi_parts(int32_t a, int32_t b) {
+    const int32_t ah = a >> 16, bh = b >> 16;
+    const uint32_t al = lo16(static_cast<uint32_t>(a)), bl = lo16(static_cast<uint32_t>(b));
+    const int32_t t = static_cast<int32_t>(al) * bh + static_cast<int32_t>((al * bl) >> 16);
+    const int32_t u = ah * static_cast<int32_t>(bl) + static_cast<int32_t>(lo16(static_cast<uint32_t>(t)));
+    return ah * bh + (t >> 16) + (u >> 16);
+}
 inline int32_t smul_hi(int32_t a, int32_t b) {
 #if defined(__ARM_ARCH_6M__)
-    uint32_t h = umul_hi_parts(static_cast<uint32_t>(a), static_cast<uint32_t>(b));
-    if (a < 0) h -= static_cast<uint32_t>(b);
-    if (b < 0) h -= static_cast<uint32_t>(a);
-    return static_cast<int32_t>(h);
+    return smul_hi_parts(a, b);
 #else
     return static_cast<int32_t>((static_cast<int64_t>(a) * b) >> 32);
 #endif
