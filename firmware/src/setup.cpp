@@ -26,11 +26,16 @@ bool setup_triangle(Corner c[3], int rows_lo, int rows_hi, int width, Setup& s, 
     c[2] = t;
     swapped = true;
 
-    int32_t minx = c[0].x, maxx = c[0].x, miny = c[0].y, maxy = c[0].y;
-    for (int k = 1; k < 3; ++k) {
-        minx = c[k].x < minx ? c[k].x : minx, maxx = c[k].x > maxx ? c[k].x : maxx;
-        miny = c[k].y < miny ? c[k].y : miny, maxy = c[k].y > maxy ? c[k].y : maxy;
-    }
+    // The box: the least and greatest of three in at most three comparisons.
+    int32_t minx, maxx, miny, maxy;
+    if (c[0].x < c[1].x) minx = c[0].x, maxx = c[1].x;
+    else minx = c[1].x, maxx = c[0].x;
+    if (c[2].x < minx) minx = c[2].x;
+    else if (c[2].x > maxx) maxx = c[2].x;
+    if (c[0].y < c[1].y) miny = c[0].y, maxy = c[1].y;
+    else miny = c[1].y, maxy = c[0].y;
+    if (c[2].y < miny) miny = c[2].y;
+    else if (c[2].y > maxy) maxy = c[2].y;
     // Pixel centres (i + 1/2) inside the box, clipped to the target's rows and width.
     int px0 = (minx - kHalf + kOne - 1) >> kSubpixelBits;
     int px1 = (maxx - kHalf) >> kSubpixelBits;
