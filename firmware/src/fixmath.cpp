@@ -139,7 +139,8 @@ Vec3s normalize_q14(Vec3i v) {
     int16_t out[3];
     for (int k = 0; k < 3; ++k) {
         int32_t u = (c[k] * r + (1 << (shift - 1))) >> shift;
-        u = u > (1 << 14) ? (1 << 14) : (u < -(1 << 14) ? -(1 << 14) : u);
+        // Held to [-2^14, 2^14]; u + 2^14 below 2^15 (nearly always) needs no more tests.
+        if (static_cast<uint32_t>(u + (1 << 14)) >> 15) u = u > (1 << 14) ? (1 << 14) : (u < -(1 << 14) ? -(1 << 14) : u);
         out[k] = static_cast<int16_t>(u);
     }
     return {out[0], out[1], out[2]};
