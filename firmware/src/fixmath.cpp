@@ -13,17 +13,6 @@ constexpr uint64_t isqrt64(uint64_t n) {
     return lo;
 }
 
-// Seeds of 1/x for x = dn / 2^32 in [1/2, 1), by the 8 bits after the leading
-// one: 2^31 / (centre of the interval), so the seed is within 2^-9.
-struct RecipTable {
-    uint32_t y[256];
-};
-constexpr RecipTable make_recip_table() {
-    RecipTable t{};
-    for (uint64_t i = 0; i < 256; ++i) t.y[i] = static_cast<uint32_t>((1ull << 41) / (513 + 2 * i));
-    return t;
-}
-constexpr RecipTable kRecip = make_recip_table();
 
 
 // Seeds of 1/sqrt(x), Q15, for x = v / 2^32 in [1/4, 1) by its top 8 bits
@@ -64,34 +53,8 @@ Recip recip(uint32_t d) {
 }
 #endif
 
-// The same steps in the products of ARMv6-M (umul_hi_parts), with the
-// correction y c / 2^32 of the second step in two products instead of four
-// when c = 2^32 |1 - x y| < 2^16: nearly always, as the first step leaves
-// x y within about 2^-18 of 1 (tested; the four-product form otherwise).
-namespace {
-inline uint32_t newton_step(uint32_t dn, uint32_t y, bool small_c) {
-    const uint32_t p = umul_hi_parts(dn, y);
-    const bool below = p <= 0x80000000u;
-    const uint32_t c = (below ? 0x80000000u - p : p - 0x80000000u) << 1;
-    const uint32_t h = small_c && c < (1u << 16) ? umul_hi_u16_parts(y, c) : umul_hi_parts(y, c);
-    if (below) return y + h < y ? 0xFFFFFFFFu : y + h;
-    return y - h;
-}
-
-inline Recip recip_by_halves(uint32_t d) {
-    const int e = clz32(d);
-    const uint32_t dn = d << e;
-    uint32_t y = kRecip.y[(dn >> 23) & 0xFFu];
-    y = newton_step(dn, y, false);
-    y = newton_step(dn, y, true);
-    if (y < 0x80000000u) y = 0x80000000u;
-    return {y, 63 - e};
-}
-}  // namespace
-
-Recip recip_halves(uint32_t d) { return recip_by_halves(d); }
 #if defined(__ARM_ARCH_6M__)
-Recip recip(uint32_t d) { return recip_by_halves(d); }
+Recip recip(uint32_t d) { return recip_halves(d); }
 #endif
 
 Recip recip(uint64_t d) {

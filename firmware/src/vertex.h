@@ -144,7 +144,11 @@ inline void project(const View& v, Vec3i c, Record& r) {
         r.rw_shift_state = kProjected;
         return;
     }
+#if defined(__ARM_ARCH_6M__)
+    const Recip rw = recip_halves(static_cast<uint32_t>(w));  // recip, inline
+#else
     const Recip rw = recip(static_cast<uint32_t>(w));
+#endif
     r.rw = rw.m;
     r.rw_shift_state = static_cast<uint8_t>(kProjected | (rw.shift - 32));
     // f x / w: k = f / w as a mantissa, x normalised so the product keeps 30 bits.

@@ -130,9 +130,46 @@ struct Recip {
 };
 Recip recip(uint32_t d);  // d > 0
 Recip recip(uint64_t d);  // d > 0 (the top 32 significant bits of d)
+
+// Seeds of 1/x for x = dn / 2^32 in [1/2, 1), by the 8 bits after the leading
+// one: 2^31 / (centre of the interval), so the seed is within 2^-9.
+struct RecipTable {
+    uint32_t y[256];
+};
+constexpr RecipTable make_recip_table() {
+    RecipTable t{};
+    for (uint64_t i = 0; i < 256; ++i) t.y[i] = static_cast<uint32_t>((1ull << 41) / (513 + 2 * i));
+    return t;
+}
+inline constexpr RecipTable kRecip = make_recip_table();
+
+// One Newton step y <- y (2 - x y) of recip in the products of ARMv6-M
+// (umul_hi_parts), with the correction y c / 2^32 in two products instead of
+// four when c = 2^32 |1 - x y| < 2^16: nearly always in the second step, as
+// the first leaves x y within about 2^-18 of 1 (the four-product form
+// otherwise).
+inline uint32_t recip_newton_step(uint32_t dn, uint32_t y, bool small_c) {
+    const uint32_t p = umul_hi_parts(dn, y);
+    const bool below = p <= 0x80000000u;
+    const uint32_t c = (below ? 0x80000000u - p : p - 0x80000000u) << 1;
+    const uint32_t h = small_c && c < (1u << 16) ? umul_hi_u16_parts(y, c) : umul_hi_parts(y, c);
+    if (below) return y + h < y ? 0xFFFFFFFFu : y + h;  // 1/x = 2 (x = 1/2) saturates
+    return y - h;
+}
+
 // recip(uint32_t) in the products ARMv6-M has (32x32->32 on 16-bit halves):
-// the same bits as recip on every target, and what recip is on ARMv6-M.
-Recip recip_halves(uint32_t d);  // d > 0
+// the same bits as recip on every target (tests/test_fixmath; checked once
+// over all 2^31 mantissas too), and what recip is on ARMv6-M. Inline for
+// the vertex stage there.
+inline Recip recip_halves(uint32_t d) {  // d > 0
+    const int e = clz32(d);
+    const uint32_t dn = d << e;  // x = dn / 2^32 in [1/2, 1)
+    uint32_t y = kRecip.y[(dn >> 23) & 0xFFu];  // 1/x as Q31, within 2^-9
+    y = recip_newton_step(dn, y, false);
+    y = recip_newton_step(dn, y, true);
+    if (y < 0x80000000u) y = 0x80000000u;  // x just below 1: keep the mantissa normalised
+    return {y, 63 - e};
+}
 
 // round(v / (d * 2^extra)) for the Recip of d, |v| < 2^62, extra >= 0. 64-bit:
 // for per-frame code and the rare paths (large or clipped triangles).
