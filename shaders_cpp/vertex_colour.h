@@ -161,7 +161,8 @@ struct ColourTriangle {
         for (int k = 0; k < 3; ++k) {
             if (small) {
                 const int32_t q = static_cast<int32_t>(div_by_recip(static_cast<uint32_t>(r[k]), 29, static_cast<uint32_t>(rs), rd));
-                for (int ch = 0; ch < 3; ++ch) out.buf[k][ch] = smul_hi(q, (c[k][ch] - c[0][ch]) * 8);  // (q d) >> 29
+                for (int ch = 0; ch < 3; ++ch)  // (q d) >> 29; d = 0 at the reference corner
+                    out.buf[k][ch] = k == 0 ? 0 : smul_hi(q, (c[k][ch] - c[0][ch]) * 8);
                 out.buf[k][3] = q;
             } else {
                 const int64_t q = (static_cast<int64_t>(r[k]) << 29) / rs;  // Q28
