@@ -13,8 +13,6 @@ constexpr uint64_t isqrt64(uint64_t n) {
     return lo;
 }
 
-
-
 // Seeds of 1/sqrt(x), Q15, for x = v / 2^32 in [1/4, 1) by its top 8 bits
 // (v >> 24 in [64, 256)): at the centre of each interval.
 struct RsqrtTable {
@@ -33,7 +31,10 @@ constexpr RsqrtTable kRsqrt = make_rsqrt_table();
 
 }  // namespace
 
-#if !defined(__ARM_ARCH_6M__)
+// recip_halves (fixmath.h) on ARMv6-M, 64-bit high words elsewhere: the same bits.
+#if defined(__ARM_ARCH_6M__)
+Recip recip(uint32_t d) { return recip_halves(d); }
+#else
 Recip recip(uint32_t d) {
     const int e = clz32(d);
     const uint32_t dn = d << e;  // x = dn / 2^32 in [1/2, 1)
@@ -51,10 +52,6 @@ Recip recip(uint32_t d) {
     if (y < 0x80000000u) y = 0x80000000u;  // x just below 1: keep the mantissa normalised
     return {y, 63 - e};
 }
-#endif
-
-#if defined(__ARM_ARCH_6M__)
-Recip recip(uint32_t d) { return recip_halves(d); }
 #endif
 
 Recip recip(uint64_t d) {
