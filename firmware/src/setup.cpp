@@ -70,13 +70,16 @@ bool setup_triangle(Corner c[3], int rows_lo, int rows_hi, int width, Setup& s, 
 
     // l = (E + bias) / area2 as Q15: ((E + bias) >> l_shift) * l_inv >> 15,
     // with area2 >> l_shift below 2^15 and l_inv = 2^30 / (area2 >> l_shift).
-    const int alen = (area2 >> 32) ? 64 - clz32(static_cast<uint32_t>(area2 >> 32)) : 32 - clz32(static_cast<uint32_t>(area2));
+    const uint32_t ahi = static_cast<uint32_t>(static_cast<uint64_t>(area2) >> 32), alo = static_cast<uint32_t>(area2);
+    const int alen = ahi ? 64 - clz32(ahi) : 32 - clz32(alo);
     s.l_shift = alen > 15 ? alen - 15 : 0;
     // recip_q30(area2 >> l_shift) from what is known: area2 >> l_shift has
     // alen - l_shift bits, so `ua` normalises it into [2^14, 2^15), and the
     // reciprocal there, y, has 16 bits: no count of leading zeros of either.
+    // (A 32-bit shift when area2 fits 32 bits: l_shift <= 17 then.)
     const int ua = 15 - (alen - s.l_shift);
-    const uint32_t y = recip_q30_norm(static_cast<uint32_t>(area2 >> s.l_shift) << ua);
+    const uint32_t a15 = ahi ? static_cast<uint32_t>(area2 >> s.l_shift) : alo >> s.l_shift;
+    const uint32_t y = recip_q30_norm(a15 << ua);
     const uint32_t li = y << ua;
     s.l_inv = li;
     // dl1/dx = ex[2] / area2 = ex[2] l_inv 2^-(30 + l_shift), likewise dl2/dx
