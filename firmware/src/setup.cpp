@@ -13,7 +13,7 @@ bool setup_triangle(Corner c[3], int rows_lo, int rows_hi, int width, Setup& s, 
     const uint32_t span = static_cast<uint32_t>(dx1 + 16384) | static_cast<uint32_t>(dy1 + 16384) |
                           static_cast<uint32_t>(dx2 + 16384) | static_cast<uint32_t>(dy2 + 16384);
     int64_t area2;
-    if (span < (1u << 15)) {
+    if ((span >> 15) == 0) {
         const int32_t a = dx2 * dy1 - dx1 * dy2;  // |products| <= 2^28
         if (a <= 0) return false;                  // a back face or no area
         area2 = a;
