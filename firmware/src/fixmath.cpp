@@ -92,7 +92,7 @@ Vec3s normalize_q14(Vec3i v) {
     uint32_t n2 = static_cast<uint32_t>(c[0] * c[0]) + static_cast<uint32_t>(c[1] * c[1]) +
                   static_cast<uint32_t>(c[2] * c[2]);  // [2^28, 3 * 2^30)
     int half = 0;  // n2 is scaled by 4^half into [2^30, 2^32)
-    if (n2 < (1u << 30)) n2 <<= 2, half = 1;
+    if ((n2 >> 30) == 0) n2 <<= 2, half = 1;  // n2 < 2^30, tested as a shift
     const int32_t r = static_cast<int32_t>(rsqrt_q15(n2));  // 2^15 / sqrt(n2 4^half / 2^32)
     // unit = c 2^14 / sqrt(n2) = c r 2^(half - 17)
     const int shift = 17 - half;
