@@ -14,16 +14,23 @@ constexpr uint64_t isqrt64(uint64_t n) {
 }
 
 // Seeds of 1/sqrt(x), Q15, for x = v / 2^32 in [1/4, 1) by its top 8 bits
-// (v >> 24 in [64, 256)): at the centre of each interval.
+// (v >> 24 in [64, 256)): at the centre of each interval. On ARMv6-M the
+// table is indexed by v >> 24 itself (its first 64 entries unused, 128 B),
+// where GCC spends several instructions subtracting the 64.
+#if defined(__ARM_ARCH_6M__)
+constexpr uint32_t kRsqrtFirst = 0;
+#else
+constexpr uint32_t kRsqrtFirst = 64;
+#endif
 struct RsqrtTable {
-    uint16_t y[192];
+    uint16_t y[256 - kRsqrtFirst];
 };
 constexpr RsqrtTable make_rsqrt_table() {
     RsqrtTable t{};
     for (uint64_t i = 0; i < 192; ++i) {
         // 1/sqrt(c / 512) * 2^15 with c = 2 (i + 64) + 1: sqrt(2^30 * 512 / c).
         const uint64_t y = isqrt64((1ull << 39) / (2 * (i + 64) + 1));
-        t.y[i] = static_cast<uint16_t>(y > 0xFFFF ? 0xFFFF : y);
+        t.y[i + 64 - kRsqrtFirst] = static_cast<uint16_t>(y > 0xFFFF ? 0xFFFF : y);
     }
     return t;
 }
@@ -68,7 +75,7 @@ uint32_t recip_q30(uint32_t a) {
 }
 
 uint32_t rsqrt_q15(uint32_t x) {
-    const uint32_t y0 = kRsqrt.y[(x >> 24) - 64];  // Q15, within 2^-8
+    const uint32_t y0 = kRsqrt.y[(x >> 24) - kRsqrtFirst];  // Q15, within 2^-8
     // One Newton step y <- y (3 - x y^2) / 2 with 32x32->32 products: x as
     // Q16, x y as Q15 (< 2^16.1), x y^2 as Q30 (~2^30).
     const uint32_t x16 = x >> 16;
