@@ -221,7 +221,7 @@ inline constexpr Recip15Table kRecip15 = make_recip15_table();
 // tests/test_fixmath), so a caller that knows a's normalisation knows the
 // result's too.
 inline uint32_t recip_q30_norm(uint32_t an) {
-    const uint32_t y0 = kRecip15.y[(an >> 6) - 256];  // (2^15, 2^16]
+    const uint32_t y0 = kRecip15.y[(an >> 6) & 0xFFu];  // an >> 6 in [256, 512): (2^15, 2^16]
     // y <- y (2 - a y / 2^30): a y0 < 2^31, the correction below 2^23.
     const int32_t e = static_cast<int32_t>((1u << 30) - an * y0);
     return y0 + static_cast<uint32_t>((static_cast<int32_t>(y0) * (e >> 8)) >> 22);
