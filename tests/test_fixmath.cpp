@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "firmware/src/vertex.h"
 #include "pow_table_gen.h"
 #include "qraster/fixmath.h"
 #include "qraster/framebuffer.h"
@@ -40,20 +41,40 @@ TEST(ColourStore, Rgb565IsTheRoundedRgb888Value) {
 }
 
 // The exact high words every 32-bit target computes alike: the ARMv6-M
-// form (four 16x16 products) against the 64-bit product, at the edges of the
-// range and at random.
+// forms (four 16x16 products; signed halves for smul_hi) against the 64-bit
+// product, at the edges of the range (each half at its extremes) and at
+// random.
 TEST(MulHi, PartialProductsAreExact) {
     std::mt19937 rng(3);
-    const uint32_t edges[] = {0u, 1u, 2u, 0x7FFFu, 0x8000u, 0xFFFFu, 0x10000u, 0x7FFFFFFFu, 0x80000000u, 0xFFFFFFFFu};
+    const uint32_t edges[] = {0u,          1u,          2u,          0x7FFFu,     0x8000u,     0xFFFFu,     0x10000u,
+                              0x17FFFu,    0x7FFF0000u, 0x7FFF8000u, 0x7FFFFFFFu, 0x80000000u, 0x80008000u, 0x8000FFFFu,
+                              0xFFFF0000u, 0xFFFF8000u, 0xFFFFFFFEu, 0xFFFFFFFFu};
     auto check = [](uint32_t a, uint32_t b) {
         ASSERT_EQ(qr::umul_hi_parts(a, b), uint32_t((uint64_t(a) * b) >> 32)) << a << " * " << b;
         ASSERT_EQ(qr::umul_hi(a, b), uint32_t((uint64_t(a) * b) >> 32));
         const int32_t sa = int32_t(a), sb = int32_t(b);
         ASSERT_EQ(qr::smul_hi(sa, sb), int32_t((int64_t(sa) * sb) >> 32)) << sa << " * " << sb;
+        ASSERT_EQ(qr::smul_hi_parts(sa, sb), int32_t((int64_t(sa) * sb) >> 32)) << sa << " * " << sb;
     };
     for (uint32_t a : edges)
         for (uint32_t b : edges) check(a, b);
     for (int i = 0; i < 1000000; ++i) check(rng(), rng());
+}
+
+// The two-product form for a 16-bit operand (ARMv6-M) against the 64-bit
+// product: every b below 2^16 against edge values of a, and at random.
+TEST(MulHi, SixteenBitOperandInTwoProducts) {
+    const uint32_t edges[] = {0u, 1u, 0xFFFFu, 0x10000u, 0x7FFFFFFFu, 0x80000000u, 0xFFFF0000u, 0xFFFFFFFEu, 0xFFFFFFFFu};
+    for (uint32_t b = 0; b < (1u << 16); ++b)
+        for (uint32_t a : edges) {
+            ASSERT_EQ(qr::umul_hi_u16_parts(a, b), uint32_t((uint64_t(a) * b) >> 32)) << a << " * " << b;
+            ASSERT_EQ(qr::umul_hi_u16(a, b), uint32_t((uint64_t(a) * b) >> 32)) << a << " * " << b;
+        }
+    std::mt19937 rng(4);
+    for (int i = 0; i < 1000000; ++i) {
+        const uint32_t a = rng(), b = rng() >> 16;
+        ASSERT_EQ(qr::umul_hi_u16_parts(a, b), uint32_t((uint64_t(a) * b) >> 32)) << a << " * " << b;
+    }
 }
 
 // The ARMv6-M count of leading zeros (no CLZ instruction there) against the
@@ -114,6 +135,23 @@ TEST(Recip, RelativeErrorForEveryMagnitude) {
     EXPECT_GT(worst, std::ldexp(1.0, -33.0));  // the bound describes the arithmetic, not far above it
 }
 
+// ARMv6-M's recip (recip_halves: 16-bit halves, a two-product correction
+// in the second step) gives recip's bits: every d to 2^20, every 64th
+// normalised mantissa (d in [2^31, 2^32), which fixes every other d's
+// result up to the shift), their neighbours, and at random. (Checked once
+// over all 2^31 mantissas as well: no difference.)
+TEST(Recip, HalvesFormGivesTheSameBits) {
+    auto check = [](uint32_t d) {
+        const qr::Recip a = qr::recip(d), b = qr::recip_halves(d);
+        ASSERT_EQ(a.m, b.m) << d;
+        ASSERT_EQ(a.shift, b.shift) << d;
+    };
+    for (uint32_t d = 1; d <= (1u << 20); ++d) check(d);
+    for (uint64_t d = 1ull << 31; d < (1ull << 32); d += 64) check(uint32_t(d)), check(uint32_t(d + 1)), check(uint32_t(d + 63));
+    std::mt19937 rng(13);
+    for (int i = 0; i < 2000000; ++i) check(1 + (rng() >> (rng() % 32)));
+}
+
 TEST(Recip, MulRecipRoundsTheQuotient) {
     std::mt19937_64 rng(12);
     for (int bits = 0; bits < 62; ++bits)
@@ -136,6 +174,22 @@ TEST(Recip, Q30OfEverySmallInput) {
     for (uint32_t a = 1; a < (1u << 15); ++a)
         worst = std::max(worst, std::fabs(qr::recip_q30(a) / (1073741824.0 / a) - 1.0));
     EXPECT_LT(worst, std::ldexp(1.0, -14.9));
+}
+
+// The normalised form: every input in [2^14, 2^15) gives a result in
+// [2^15, 2^16) (what triangle setup relies on instead of counting its
+// bits), and recip_q30 of every a is it shifted back.
+TEST(Recip, Q30NormalisedFormHasSixteenBits) {
+    for (uint32_t an = 1u << 14; an < (1u << 15); ++an) {
+        const uint32_t y = qr::recip_q30_norm(an);
+        ASSERT_GE(y, 1u << 15) << an;
+        ASSERT_LT(y, 1u << 16) << an;
+    }
+    for (uint32_t a = 1; a < (1u << 15); ++a) {
+        int up = 0;
+        while ((a << up) < (1u << 14)) ++up;
+        ASSERT_EQ(qr::recip_q30(a), qr::recip_q30_norm(a << up) << up) << a;
+    }
 }
 
 // 1/sqrt(x): a seed within 2^-9, one Newton step (1.5 * 2^-18) in products
@@ -185,6 +239,39 @@ TEST(Normalize, ExtremeComponents) {
         const double len = std::sqrt(double(u.x) * u.x + double(u.y) * u.y + double(u.z) * u.z) / 16384.0;
         EXPECT_NEAR(len, 1.0, std::ldexp(1.0, -12.8) * 3) << v.x << "," << v.y << "," << v.z;
     }
+}
+
+// The projection's x and y (vertex.h): the form without the normalisation
+// of x (kshift 34..62, every vertex of the default scenes) against the
+// normalised one, project_axis, for every magnitude of x and kshift, k
+// anywhere in [2^30, 2^32) (the product of two mantissas), and at the edges
+// where the rounding shift reaches 31 or 0.
+TEST(Projection, UnnormalisedAxisGivesTheSameBits) {
+    std::mt19937 rng(17);
+    auto check = [](int32_t x, int32_t kp, int kshift) {
+        bool wa = false, wb = false;
+        const int32_t a = qr::vertex::project_axis(x, kp, kshift, wa);
+        const int32_t b = qr::vertex::project_axis_unnormalised(x, kp, kshift, wb);
+        ASSERT_EQ(a, b) << x << " " << kp << " " << kshift;
+        ASSERT_EQ(wa, wb) << x << " " << kp << " " << kshift;
+    };
+    for (int kshift = 34; kshift <= 62; ++kshift)
+        for (int bits = 0; bits <= 31; ++bits)
+            for (int i = 0; i < 2000; ++i) {
+                const int32_t kp = int32_t((1u << 29) + (rng() >> 2));
+                const uint32_t mag = bits == 0 ? 0u : bits == 31 ? 0x7FFFFFFFu - (rng() >> 1) : (1u << (bits - 1)) + (rng() & ((1u << (bits - 1)) - 1));
+                check(int32_t(mag), kp, kshift);
+                check(-int32_t(mag), kp, kshift);
+            }
+    for (int kshift = 34; kshift <= 62; ++kshift)
+        for (const int32_t kp : {int32_t(1u << 29), int32_t(0x7FFFFFFFu)})
+            for (const int32_t x : {0, 1, -1, 2, -2, 3, -3, INT32_MAX, -INT32_MAX, int32_t(1u << 30), -int32_t(1u << 30)}) {
+                check(x, kp, kshift);
+                if (kshift - 33 < 31) {
+                    const int32_t edge = int32_t(1u << (kshift - 33));
+                    for (const int32_t d : {-1, 0, 1}) check(edge + d, kp, kshift), check(-(edge + d), kp, kshift);
+                }
+            }
 }
 
 class PowTable : public ::testing::TestWithParam<double> {};

@@ -13,43 +13,24 @@ constexpr uint64_t isqrt64(uint64_t n) {
     return lo;
 }
 
-// Seeds of 1/x for x = dn / 2^32 in [1/2, 1), by the 8 bits after the leading
-// one: 2^31 / (centre of the interval), so the seed is within 2^-9.
-struct RecipTable {
-    uint32_t y[256];
-};
-constexpr RecipTable make_recip_table() {
-    RecipTable t{};
-    for (uint64_t i = 0; i < 256; ++i) t.y[i] = static_cast<uint32_t>((1ull << 41) / (513 + 2 * i));
-    return t;
-}
-constexpr RecipTable kRecip = make_recip_table();
-
-// 2^30 / c for c the centre of [2^14 + 64 i, 2^14 + 64 (i + 1)): within 2^-9.
-struct Recip15Table {
-    uint16_t y[256];
-};
-constexpr Recip15Table make_recip15_table() {
-    Recip15Table t{};
-    for (uint32_t i = 0; i < 256; ++i) {
-        const uint32_t y = static_cast<uint32_t>((1ull << 31) / (2 * ((1u << 14) + 64 * i) + 64));
-        t.y[i] = static_cast<uint16_t>(y > 0xFFFF ? 0xFFFF : y);
-    }
-    return t;
-}
-constexpr Recip15Table kRecip15 = make_recip15_table();
-
 // Seeds of 1/sqrt(x), Q15, for x = v / 2^32 in [1/4, 1) by its top 8 bits
-// (v >> 24 in [64, 256)): at the centre of each interval.
+// (v >> 24 in [64, 256)): at the centre of each interval. On ARMv6-M the
+// table is indexed by v >> 24 itself (its first 64 entries unused, 128 B),
+// where GCC spends several instructions subtracting the 64.
+#if defined(__ARM_ARCH_6M__)
+constexpr uint32_t kRsqrtFirst = 0;
+#else
+constexpr uint32_t kRsqrtFirst = 64;
+#endif
 struct RsqrtTable {
-    uint16_t y[192];
+    uint16_t y[256 - kRsqrtFirst];
 };
 constexpr RsqrtTable make_rsqrt_table() {
     RsqrtTable t{};
     for (uint64_t i = 0; i < 192; ++i) {
         // 1/sqrt(c / 512) * 2^15 with c = 2 (i + 64) + 1: sqrt(2^30 * 512 / c).
         const uint64_t y = isqrt64((1ull << 39) / (2 * (i + 64) + 1));
-        t.y[i] = static_cast<uint16_t>(y > 0xFFFF ? 0xFFFF : y);
+        t.y[i + 64 - kRsqrtFirst] = static_cast<uint16_t>(y > 0xFFFF ? 0xFFFF : y);
     }
     return t;
 }
@@ -57,6 +38,10 @@ constexpr RsqrtTable kRsqrt = make_rsqrt_table();
 
 }  // namespace
 
+// recip_halves (fixmath.h) on ARMv6-M, 64-bit high words elsewhere: the same bits.
+#if defined(__ARM_ARCH_6M__)
+Recip recip(uint32_t d) { return recip_halves(d); }
+#else
 Recip recip(uint32_t d) {
     const int e = clz32(d);
     const uint32_t dn = d << e;  // x = dn / 2^32 in [1/2, 1)
@@ -74,6 +59,7 @@ Recip recip(uint32_t d) {
     if (y < 0x80000000u) y = 0x80000000u;  // x just below 1: keep the mantissa normalised
     return {y, 63 - e};
 }
+#endif
 
 Recip recip(uint64_t d) {
     if ((d >> 32) == 0) return recip(static_cast<uint32_t>(d));
@@ -85,16 +71,11 @@ Recip recip(uint64_t d) {
 uint32_t recip_q30(uint32_t a) {
     // a << up in [2^14, 2^15); 2^30 / a = (2^30 / (a << up)) << up.
     const int up = clz32(a) - 17;
-    const uint32_t an = a << up;
-    const uint32_t y0 = kRecip15.y[(an >> 6) - 256];  // (2^15, 2^16]
-    // y <- y (2 - a y / 2^30): a y0 < 2^31, the correction below 2^23.
-    const int32_t e = static_cast<int32_t>((1u << 30) - an * y0);
-    const uint32_t y = y0 + static_cast<uint32_t>((static_cast<int32_t>(y0) * (e >> 8)) >> 22);
-    return y << up;
+    return recip_q30_norm(a << up) << up;
 }
 
 uint32_t rsqrt_q15(uint32_t x) {
-    const uint32_t y0 = kRsqrt.y[(x >> 24) - 64];  // Q15, within 2^-8
+    const uint32_t y0 = kRsqrt.y[(x >> 24) - kRsqrtFirst];  // Q15, within 2^-8
     // One Newton step y <- y (3 - x y^2) / 2 with 32x32->32 products: x as
     // Q16, x y as Q15 (< 2^16.1), x y^2 as Q30 (~2^30).
     const uint32_t x16 = x >> 16;
@@ -118,14 +99,15 @@ Vec3s normalize_q14(Vec3i v) {
     uint32_t n2 = static_cast<uint32_t>(c[0] * c[0]) + static_cast<uint32_t>(c[1] * c[1]) +
                   static_cast<uint32_t>(c[2] * c[2]);  // [2^28, 3 * 2^30)
     int half = 0;  // n2 is scaled by 4^half into [2^30, 2^32)
-    if (n2 < (1u << 30)) n2 <<= 2, half = 1;
+    if ((n2 >> 30) == 0) n2 <<= 2, half = 1;  // n2 < 2^30, tested as a shift
     const int32_t r = static_cast<int32_t>(rsqrt_q15(n2));  // 2^15 / sqrt(n2 4^half / 2^32)
     // unit = c 2^14 / sqrt(n2) = c r 2^(half - 17)
     const int shift = 17 - half;
     int16_t out[3];
     for (int k = 0; k < 3; ++k) {
         int32_t u = (c[k] * r + (1 << (shift - 1))) >> shift;
-        u = u > (1 << 14) ? (1 << 14) : (u < -(1 << 14) ? -(1 << 14) : u);
+        // Held to [-2^14, 2^14]; u + 2^14 below 2^15 (nearly always) needs no more tests.
+        if (static_cast<uint32_t>(u + (1 << 14)) >> 15) u = u > (1 << 14) ? (1 << 14) : (u < -(1 << 14) ? -(1 << 14) : u);
         out[k] = static_cast<int16_t>(u);
     }
     return {out[0], out[1], out[2]};

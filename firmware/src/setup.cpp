@@ -14,7 +14,7 @@ bool setup_triangle(const Corner c[3], int rows_lo, int rows_hi, int width, Setu
     const uint32_t span = static_cast<uint32_t>(dx1 + 16384) | static_cast<uint32_t>(dy1 + 16384) |
                           static_cast<uint32_t>(dx2 + 16384) | static_cast<uint32_t>(dy2 + 16384);
     int64_t area2;
-    if (span < (1u << 15)) {
+    if ((span >> 15) == 0) {
         const int32_t a = dx1 * dy2 - dx2 * dy1;  // |products| <= 2^28
         if (a <= 0) return false;                  // a back face or no area
         area2 = a;
@@ -23,11 +23,16 @@ bool setup_triangle(const Corner c[3], int rows_lo, int rows_hi, int width, Setu
         if (area2 <= 0) return false;
     }
 
-    int32_t minx = c[0].x, maxx = c[0].x, miny = c[0].y, maxy = c[0].y;
-    for (int k = 1; k < 3; ++k) {
-        minx = c[k].x < minx ? c[k].x : minx, maxx = c[k].x > maxx ? c[k].x : maxx;
-        miny = c[k].y < miny ? c[k].y : miny, maxy = c[k].y > maxy ? c[k].y : maxy;
-    }
+    // The box: the least and greatest of three in at most three comparisons.
+    int32_t minx, maxx, miny, maxy;
+    if (c[0].x < c[1].x) minx = c[0].x, maxx = c[1].x;
+    else minx = c[1].x, maxx = c[0].x;
+    if (c[2].x < minx) minx = c[2].x;
+    else if (c[2].x > maxx) maxx = c[2].x;
+    if (c[0].y < c[1].y) miny = c[0].y, maxy = c[1].y;
+    else miny = c[1].y, maxy = c[0].y;
+    if (c[2].y < miny) miny = c[2].y;
+    else if (c[2].y > maxy) maxy = c[2].y;
     // Pixel centres (i + 1/2) inside the box, clipped to the target's rows and width.
     int px0 = (minx - kHalf + kOne - 1) >> kSubpixelBits;
     int px1 = (maxx - kHalf) >> kSubpixelBits;
@@ -62,9 +67,17 @@ bool setup_triangle(const Corner c[3], int rows_lo, int rows_hi, int width, Setu
 
     // l = (E + bias) / area2 as Q15: ((E + bias) >> l_shift) * l_inv >> 15,
     // with area2 >> l_shift below 2^15 and l_inv = 2^30 / (area2 >> l_shift).
-    const int alen = (area2 >> 32) ? 64 - clz32(static_cast<uint32_t>(area2 >> 32)) : 32 - clz32(static_cast<uint32_t>(area2));
+    const uint32_t ahi = static_cast<uint32_t>(static_cast<uint64_t>(area2) >> 32), alo = static_cast<uint32_t>(area2);
+    const int alen = ahi ? 64 - clz32(ahi) : 32 - clz32(alo);
     s.l_shift = alen > 15 ? alen - 15 : 0;
-    const uint32_t li = recip_q30(static_cast<uint32_t>(area2 >> s.l_shift));
+    // recip_q30(area2 >> l_shift) from what is known: area2 >> l_shift has
+    // alen - l_shift bits, so `ua` normalises it into [2^14, 2^15), and the
+    // reciprocal there, y, has 16 bits: no count of leading zeros of either.
+    // (A 32-bit shift when area2 fits 32 bits: l_shift <= 17 then.)
+    const int ua = 15 - (alen - s.l_shift);
+    const uint32_t a15 = ahi ? static_cast<uint32_t>(area2 >> s.l_shift) : alo >> s.l_shift;
+    const uint32_t y = recip_q30_norm(a15 << ua);
+    const uint32_t li = y << ua;
     s.l_inv = li;
     // dl1/dx = ex[2] / area2 = ex[2] l_inv 2^-(30 + l_shift), likewise dl2/dx
     // with ex[0]: both as 14-bit mantissas with one exponent.
@@ -75,15 +88,14 @@ bool setup_triangle(const Corner c[3], int rows_lo, int rows_hi, int width, Setu
         s.a_exp = 0;
         return true;
     }
-    const int up = clz32(m) - 17;                      // |n << up| < 2^15
-    const int lb = 32 - clz32(li) - 16;                // li >> lb < 2^16
-    const uint32_t lin = lb > 0 ? li >> lb : li;
-    const int32_t p1 = (up >= 0 ? n1 * (1 << up) : n1 >> -up) * static_cast<int32_t>(lin);  // |p| < 2^31
-    const int32_t p2 = (up >= 0 ? n2 * (1 << up) : n2 >> -up) * static_cast<int32_t>(lin);
-    // n / area2 = p 2^(lb - up - 30 - l_shift); keep 14 bits: a = p >> 17.
+    const int up = clz32(m) - 17;  // |n << up| < 2^15
+    // li >> ua = y < 2^16 (li's top 16 bits)
+    const int32_t p1 = (up >= 0 ? n1 * (1 << up) : n1 >> -up) * static_cast<int32_t>(y);  // |p| < 2^31
+    const int32_t p2 = (up >= 0 ? n2 * (1 << up) : n2 >> -up) * static_cast<int32_t>(y);
+    // n / area2 = p 2^(ua - up - 30 - l_shift); keep 14 bits: a = p >> 17.
     s.a1 = p1 >> 17;
     s.a2 = p2 >> 17;
-    s.a_exp = up + 13 + s.l_shift - (lb > 0 ? lb : 0);
+    s.a_exp = up + 13 + s.l_shift - ua;
     return true;
 }
 

@@ -37,9 +37,13 @@ constexpr Clz8Table make_clz8_table() {
 }
 inline constexpr Clz8Table kClz8 = make_clz8_table();
 inline int clz32_soft(uint32_t v) {
+    // Tested as shifted values (a shift sets the flags on ARMv6-M), not
+    // compared with 2^16, 2^8 (constants it builds in two instructions).
     int n = 24;
-    if (v >= (1u << 16)) v >>= 16, n -= 16;
-    if (v >= (1u << 8)) v >>= 8, n -= 8;
+    uint32_t t = v >> 16;
+    if (t) v = t, n = 8;
+    t = v >> 8;
+    if (t) v = t, n -= 8;
     return n + kClz8.n[v];
 }
 // Leading zeros of a non-zero value. ARMv6-M has no CLZ instruction, where
@@ -56,13 +60,31 @@ inline int clz64(uint64_t v) {
     return hi ? clz32(hi) : 32 + clz32(static_cast<uint32_t>(v));
 }
 
+// The low half of a word. ARMv6-M has UXTH, but GCC forms an AND with
+// 0xFFFF there from two shifts: one instruction instead of two.
+inline uint32_t lo16(uint32_t v) {
+#if defined(__ARM_ARCH_6M__) && defined(__GNUC__)
+    uint32_t r;
+    __asm__("uxth %0, %1" : "=l"(r) : "l"(v));
+    return r;
+#else
+    return v & 0xFFFFu;
+#endif
+}
+
 // floor(a * b / 2^32), exact. One UMULL on ARMv7-M and hosts; four 16x16
-// products on ARMv6-M.
+// products on ARMv6-M, the middle terms added with their carries in two
+// sums that cannot overflow (each at most (2^16 - 1)^2 + 2^16 - 1).
 inline uint32_t umul_hi_parts(uint32_t a, uint32_t b) {
-    const uint32_t al = a & 0xFFFFu, ah = a >> 16, bl = b & 0xFFFFu, bh = b >> 16;
-    const uint32_t ll = al * bl, lh = al * bh, hl = ah * bl;
-    const uint32_t mid = (ll >> 16) + (lh & 0xFFFFu) + (hl & 0xFFFFu);
-    return ah * bh + (lh >> 16) + (hl >> 16) + (mid >> 16);
+    const uint32_t al = lo16(a), ah = a >> 16, bl = lo16(b), bh = b >> 16;
+    const uint32_t t = al * bh + ((al * bl) >> 16);
+    const uint32_t u = ah * bl + lo16(t);
+    return ah * bh + (t >> 16) + (u >> 16);
+}
+// floor(a * b / 2^32) for b < 2^16, exact, in two 16x32 products:
+// ah b + ((al b) >> 16) is at most (2^16 - 1)^2 + 2^16 - 1.
+inline uint32_t umul_hi_u16_parts(uint32_t a, uint32_t b) {
+    return (((lo16(a) * b) >> 16) + (a >> 16) * b) >> 16;
 }
 inline uint32_t umul_hi(uint32_t a, uint32_t b) {
 #if defined(__ARM_ARCH_6M__)
@@ -71,13 +93,28 @@ inline uint32_t umul_hi(uint32_t a, uint32_t b) {
     return static_cast<uint32_t>((static_cast<uint64_t>(a) * b) >> 32);
 #endif
 }
+// umul_hi for b < 2^16 (the caller's bound): two products on ARMv6-M.
+inline uint32_t umul_hi_u16(uint32_t a, uint32_t b) {
+#if defined(__ARM_ARCH_6M__)
+    return umul_hi_u16_parts(a, b);
+#else
+    return umul_hi(a, b);
+#endif
+}
 // floor(a * b / 2^32) for signed a, b, exact (arithmetic shift of the 64-bit product).
+// ARMv6-M: signed high halves (a >> 16, |.| <= 2^15) and unsigned low ones,
+// so every partial product and both carry sums fit int32 (al bh + 2^16 - 1
+// and ah bl + 2^16 - 1 lie in (-2^31, 2^31)) and no sign correction follows.
+inline int32_t smul_hi_parts(int32_t a, int32_t b) {
+    const int32_t ah = a >> 16, bh = b >> 16;
+    const uint32_t al = lo16(static_cast<uint32_t>(a)), bl = lo16(static_cast<uint32_t>(b));
+    const int32_t t = static_cast<int32_t>(al) * bh + static_cast<int32_t>((al * bl) >> 16);
+    const int32_t u = ah * static_cast<int32_t>(bl) + static_cast<int32_t>(lo16(static_cast<uint32_t>(t)));
+    return ah * bh + (t >> 16) + (u >> 16);
+}
 inline int32_t smul_hi(int32_t a, int32_t b) {
 #if defined(__ARM_ARCH_6M__)
-    uint32_t h = umul_hi_parts(static_cast<uint32_t>(a), static_cast<uint32_t>(b));
-    if (a < 0) h -= static_cast<uint32_t>(b);
-    if (b < 0) h -= static_cast<uint32_t>(a);
-    return static_cast<int32_t>(h);
+    return smul_hi_parts(a, b);
 #else
     return static_cast<int32_t>((static_cast<int64_t>(a) * b) >> 32);
 #endif
@@ -93,6 +130,46 @@ struct Recip {
 };
 Recip recip(uint32_t d);  // d > 0
 Recip recip(uint64_t d);  // d > 0 (the top 32 significant bits of d)
+
+// Seeds of 1/x for x = dn / 2^32 in [1/2, 1), by the 8 bits after the leading
+// one: 2^31 / (centre of the interval), so the seed is within 2^-9.
+struct RecipTable {
+    uint32_t y[256];
+};
+constexpr RecipTable make_recip_table() {
+    RecipTable t{};
+    for (uint64_t i = 0; i < 256; ++i) t.y[i] = static_cast<uint32_t>((1ull << 41) / (513 + 2 * i));
+    return t;
+}
+inline constexpr RecipTable kRecip = make_recip_table();
+
+// One Newton step y <- y (2 - x y) of recip in the products of ARMv6-M
+// (umul_hi_parts), with the correction y c / 2^32 in two products instead of
+// four when c = 2^32 |1 - x y| < 2^16: nearly always in the second step, as
+// the first leaves x y within about 2^-18 of 1 (the four-product form
+// otherwise).
+inline uint32_t recip_newton_step(uint32_t dn, uint32_t y, bool small_c) {
+    const uint32_t p = umul_hi_parts(dn, y);
+    const bool below = p <= 0x80000000u;
+    const uint32_t c = (below ? 0x80000000u - p : p - 0x80000000u) << 1;
+    const uint32_t h = small_c && c < (1u << 16) ? umul_hi_u16_parts(y, c) : umul_hi_parts(y, c);
+    if (below) return y + h < y ? 0xFFFFFFFFu : y + h;  // 1/x = 2 (x = 1/2) saturates
+    return y - h;
+}
+
+// recip(uint32_t) in the products ARMv6-M has (32x32->32 on 16-bit halves):
+// the same bits as recip on every target (tests/test_fixmath; checked once
+// over all 2^31 mantissas too), and what recip is on ARMv6-M. Inline for
+// the vertex stage there.
+inline Recip recip_halves(uint32_t d) {  // d > 0
+    const int e = clz32(d);
+    const uint32_t dn = d << e;  // x = dn / 2^32 in [1/2, 1)
+    uint32_t y = kRecip.y[(dn >> 23) & 0xFFu];  // 1/x as Q31, within 2^-9
+    y = recip_newton_step(dn, y, false);
+    y = recip_newton_step(dn, y, true);
+    if (y < 0x80000000u) y = 0x80000000u;  // x just below 1: keep the mantissa normalised
+    return {y, 63 - e};
+}
 
 // round(v / (d * 2^extra)) for the Recip of d, |v| < 2^62, extra >= 0. 64-bit:
 // for per-frame code and the rare paths (large or clipped triangles).
@@ -125,9 +202,33 @@ inline uint32_t div_by_recip(uint32_t a, int sh, uint32_t d, Recip rd) {
     return q;
 }
 
-// 2^30 / a for a in [1, 2^15), relative error below 2^-14.9: a 256-entry seed
-// table and one Newton step in 32-bit products (the per-triangle reciprocal
-// of the rasterizer's normalised area).
+// 2^30 / c for c the centre of [2^14 + 64 i, 2^14 + 64 (i + 1)): within 2^-9.
+struct Recip15Table {
+    uint16_t y[256];
+};
+constexpr Recip15Table make_recip15_table() {
+    Recip15Table t{};
+    for (uint32_t i = 0; i < 256; ++i) {
+        const uint32_t y = static_cast<uint32_t>((1ull << 31) / (2 * ((1u << 14) + 64 * i) + 64));
+        t.y[i] = static_cast<uint16_t>(y > 0xFFFF ? 0xFFFF : y);
+    }
+    return t;
+}
+inline constexpr Recip15Table kRecip15 = make_recip15_table();
+
+// 2^30 / a for a in [2^14, 2^15): a seed from the table and one Newton step
+// in 32-bit products; the result lies in [2^15, 2^16) (every input:
+// tests/test_fixmath), so a caller that knows a's normalisation knows the
+// result's too.
+inline uint32_t recip_q30_norm(uint32_t an) {
+    const uint32_t y0 = kRecip15.y[(an >> 6) & 0xFFu];  // an >> 6 in [256, 512): (2^15, 2^16]
+    // y <- y (2 - a y / 2^30): a y0 < 2^31, the correction below 2^23.
+    const int32_t e = static_cast<int32_t>((1u << 30) - an * y0);
+    return y0 + static_cast<uint32_t>((static_cast<int32_t>(y0) * (e >> 8)) >> 22);
+}
+
+// 2^30 / a for a in [1, 2^15), relative error below 2^-14.9:
+// recip_q30_norm of a normalised into [2^14, 2^15), shifted back.
 uint32_t recip_q30(uint32_t a);
 
 // 1/sqrt(x) for x in [2^30, 2^32) (x = x / 2^32 in [1/4, 1)) as Q15 in
