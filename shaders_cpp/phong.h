@@ -17,17 +17,24 @@
 //     its vertex normals are less than 90 degrees apart: then |N| stays above
 //     0.52, and |L|, |V| (r_k |L_k| / |L_0| at the corners, within 1 +- eps
 //     of r_k, and the interpolation's shortening cos(eps)) in
-//     [0.65, 1.38], inside the table.
+//     [0.65, 1.38], inside the table. Per fragment, a test of 5 products
+//     against a per-triangle threshold (PhongTriangle::highlight_test)
+//     proves most fragments beyond the pow table's end, where x^s is 0:
+//     they skip V's normalisation, d and the specular term, with the same
+//     colour as the full path.
 //   Frag<2>, unlit by the highlight: as Frag<0> without V and the specular
-//     term, for a triangle where no fragment can reach the highlight: |d| at
-//     each corner minus how far d can move inside the triangle (4 |dN| +
-//     3 |dL| + |dV| for unit vectors, the chords bounded by the triangle's
-//     normal spread and eps) stays above the pow table's end, where x^s is 0.
+//     term, for a triangle where no fragment can reach the highlight: |S|^2 -
+//     4 (N.L)(N.V) (= |d|^2) stays above the square of the pow table's end,
+//     where x^s is 0, with N.L and N.V bounded over the triangle from its
+//     corners' values, the normals' spread and how far L and V turn (the
+//     frame's eps, or the triangle's own spread of directions when that
+//     bound fails: PhongTriangle::no_highlight).
 //   Frag<4>, Frag<0> for a material with specular_behind: the specular
 //     term where N.L <= 0 too (the seed's literally), chosen per triangle so
 //     the default's pixel loop does not test the flag.
 //   Frag<3>, facing away from the light: N.L < 0 at every fragment (its
-//     corners' N.L plus the same chords): the ambient colour, flat.
+//     corners' N.L plus the frame's or the triangle's chord of L): the
+//     ambient colour, flat.
 //   Frag<1>, exact: N, L and V weighted perspective-correctly and each
 //     normalised per fragment (normalize_q14): any triangle, any magnitude.
 // The error budget of the whole program is in docs/numerics.md and checked
@@ -37,7 +44,6 @@
 #include "shaders_cpp/shader.h"
 
 namespace qr {
-
 namespace phong {
 
 // The seed of 1/|x| for one Newton step, |x|^2 = q / 2^28 (x in Q14) in
@@ -100,6 +106,15 @@ struct Vertex {
 };
 static_assert(sizeof(Vertex) % 4 == 0, "phong::Vertex: whole words");
 
+// The full programs' per-fragment test for the highlight
+// (PhongTriangle::highlight_test): S = L^ + V^ at corner 0 (Q14) and the
+// largest N^.S (Q14) at which a fragment is sure to have no specular term;
+// fragments at or below it skip V and d.
+struct HighlightTest {
+    int32_t s[3];
+    int32_t t;
+};
+
 }  // namespace phong
 
 template <int V>
@@ -115,40 +130,58 @@ struct PhongFastLit {
     static constexpr int kVaryings = 9;
     static constexpr int kGroups = 3, kGroupSize[3] = {3, 3, 3};
     static constexpr bool kPrecise = false;
-    struct Const {};
-    static void shade(const Uniforms& u, const Const&, const uint32_t v[], int32_t rgb[3]) {
+    using Const = phong::HighlightTest;
+    static void shade(const Uniforms& u, const Const& k, const uint32_t v[], int32_t rgb[3]) {
         const int32_t nx = static_cast<int32_t>(v[0]) >> 14, ny = static_cast<int32_t>(v[1]) >> 14,
                       nz = static_cast<int32_t>(v[2]) >> 14;
         const int32_t lx = static_cast<int32_t>(v[3]) >> 14, ly = static_cast<int32_t>(v[4]) >> 14,
                       lz = static_cast<int32_t>(v[5]) >> 14;
-        const int32_t ex = static_cast<int32_t>(v[6]) >> 14, ey = static_cast<int32_t>(v[7]) >> 14,
-                      ez = static_cast<int32_t>(v[8]) >> 14;
-        // 1/|N|, 1/|L|, 1/|V| as Q14: the table's seeds and one Newton step each.
+        // 1/|N|, 1/|L| as Q14: the table's seeds and one Newton step each.
         const int32_t yn = phong::inv_length(phong::length2(nx, ny, nz));
 #if QR_PHONG_LV_PER_VERTEX
-        const int32_t yl = 1 << 14, ye = 1 << 14;  // unit per vertex, not re-normalised (not the seed's model)
+        const int32_t yl = 1 << 14;  // unit per vertex, not re-normalised (not the seed's model)
 #else
         const int32_t yl = phong::inv_length(phong::length2(lx, ly, lz));
-        const int32_t ye = phong::inv_length(phong::length2(ex, ey, ez));
 #endif
         const int32_t nl = nx * lx + ny * ly + nz * lz;              // |N||L| (N^.L^) < 1.52 2^28
         const int32_t nl16 = (((nl + (1 << 13)) >> 14) * yl) >> 14;  // |N| (N^.L^), Q14
         const int32_t n_cos = (nl16 * yn) >> 14;                     // N^.L^, Q14
-        uint32_t spec = 0;
+        const MaterialLevels& m = u.material;
+        const int32_t dif = n_cos > 0 ? n_cos : 0;
+        int32_t r = m.ambient[0] + ((m.diffuse[0] * dif) >> m.diffuse_shift);
+        int32_t g = m.ambient[1] + ((m.diffuse[1] * dif) >> m.diffuse_shift);
+        int32_t b = m.ambient[2] + ((m.diffuse[2] * dif) >> m.diffuse_shift);
         if (n_cos > 0 || kBehind) {
-            // d = 2 (N^.L^) N^ - L^ - V^ (Q14): a = 2 (N^.L^) / |N| (Q14, below
-            // 2^16), each product below 2^29 (a nx is 2 (N^.L^) N^x), the sum
-            // of three below 2^30. |d| <= 2 + 2^-10 for vectors within
-            // 2^-13 of unit length, so |d|^2 (Q28) stays below 2^30.1: no
-            // component needs a clamp.
-            const int32_t a = (2 * n_cos * yn) >> 14;
-            const int32_t dx = (a * nx - yl * lx - ye * ex) >> 14, dy = (a * ny - yl * ly - ye * ey) >> 14,
-                          dz = (a * nz - yl * lz - ye * ez) >> 14;
-            const uint32_t d2 = static_cast<uint32_t>(dx * dx) + static_cast<uint32_t>(dy * dy) + static_cast<uint32_t>(dz * dz);
-            spec = pow_lookup_u(*u.material.pow, d2 >> 9);  // u = |d|^2 / 2, Q20
+            // |2 (N^.L^) N^ - S_0|^2 = |S_0|^2 - 4 (N^.L^)(N^.S_0 - N^.L^): where
+            // the product is at most k.t, |d| is beyond the pow table's end
+            // (x^s = 0). N^.S_0 as Q14 (|N'.S_0| < 2.2 2^28, the product below 2^31).
+            const int32_t q = (((nx * k.s[0] + ny * k.s[1] + nz * k.s[2]) >> 14) * yn) >> 14;
+            if (n_cos * (q - n_cos) > k.t) {
+                const int32_t ex = static_cast<int32_t>(v[6]) >> 14, ey = static_cast<int32_t>(v[7]) >> 14,
+                              ez = static_cast<int32_t>(v[8]) >> 14;
+#if QR_PHONG_LV_PER_VERTEX
+                const int32_t ye = 1 << 14;
+#else
+                const int32_t ye = phong::inv_length(phong::length2(ex, ey, ez));
+#endif
+                // d = 2 (N^.L^) N^ - L^ - V^ (Q14): a = 2 (N^.L^) / |N| (Q14, below
+                // 2^16), each product below 2^29 (a nx is 2 (N^.L^) N^x), the sum
+                // of three below 2^30. |d| <= 2 + 2^-10 for vectors within
+                // 2^-13 of unit length, so |d|^2 (Q28) stays below 2^30.1: no
+                // component needs a clamp.
+                const int32_t a = (2 * n_cos * yn) >> 14;
+                const int32_t dx = (a * nx - yl * lx - ye * ex) >> 14, dy = (a * ny - yl * ly - ye * ey) >> 14,
+                              dz = (a * nz - yl * lz - ye * ez) >> 14;
+                const uint32_t d2 = static_cast<uint32_t>(dx * dx) + static_cast<uint32_t>(dy * dy) + static_cast<uint32_t>(dz * dz);
+                const uint32_t spec = pow_lookup_u(*m.pow, d2 >> 9);  // u = |d|^2 / 2, Q20
+                if (spec) {
+                    r += static_cast<int32_t>((static_cast<uint32_t>(m.specular[0]) * spec) >> m.specular_shift);
+                    g += static_cast<int32_t>((static_cast<uint32_t>(m.specular[1]) * spec) >> m.specular_shift);
+                    b += static_cast<int32_t>((static_cast<uint32_t>(m.specular[2]) * spec) >> m.specular_shift);
+                }
+            }
         }
-        compose(u.material, n_cos, spec, rgb);
-        rgb[0] >>= 16, rgb[1] >>= 16, rgb[2] >>= 16;
+        rgb[0] = r >> 16, rgb[1] = g >> 16, rgb[2] = b >> 16;
     }
 };
 
@@ -250,7 +283,7 @@ struct PhongTriangle {
     }
 
     // The fast programs (Frag<0>, <2>, <3>), or -1 where they do not apply.
-    int fast(const Uniforms& u, const TriangleIn& t, const phong::Vertex* const pv[3], Corners& out) const {
+    int fast(const Uniforms& u, const TriangleIn& t, const phong::Vertex* const pv[3], Corners& out) {
         // The highlight bound: how far N.L and d can move inside the triangle
         // (Q14), from the normals' spread and the frame's eps for L and V.
         const int32_t chord_n = t.face->normal_chord;
@@ -266,6 +299,14 @@ struct PhongTriangle {
         // light behind the surface still lights the specular). The normals'
         // spread does not enter.
         if (QR_PHONG_UNLIT && !u.material.specular_behind && cos_max + el + 48 < 0) return 3;
+        // The same with the triangle's own spread of L (spread(): its
+        // corners' directions, a tighter bound than the frame's eps).
+        int32_t tl = el, tv = ev;  // the triangle's eps_L, eps_V (Q14), once known
+        bool spreads = false;   // tl, tv: the triangle's (spread) or the frame's
+        if (QR_PHONG_UNLIT && !u.material.specular_behind && cos_max + 48 < 0) {
+            spread(u, pv, tl, tv), spreads = true;
+            if (cos_max + tl + 48 < 0) return 3;
+        }
         int32_t r[3], rmin = 1 << 14, rmax = 1 << 14;
         r[0] = 1 << 14;
         for (int k = 1; k < 3; ++k) {
@@ -296,6 +337,17 @@ struct PhongTriangle {
         // of the pow table's end plus the fragment arithmetic's 2^-9 in |d|:
         // (min |S_k|^2 - ds (min |S_k|^2 + 1) - e^2) m >= P, in Q14 x Q14 (every term below
         // 2^32: A, B < 2^14 + 2^12 + 16, |hi|, |lo| < 2^15 + 2^13 + 32).
+        // The corners' normals (Q14): the corner's attributes, or for a mesh
+        // corner without (lazy) its mesh normal.
+        int32_t nm[3][3];
+        for (int k = 0; k < 3; ++k) {
+            if (t.attr[k]) {
+                for (int j = 0; j < 3; ++j) nm[k][j] = t.attr[k][j];
+            } else {
+                const Vec3s nk = u.mesh->normals[t.index[k]];
+                nm[k][0] = nk.x, nm[k][1] = nk.y, nm[k][2] = nk.z;
+            }
+        }
         bool highlight = true;
         if (QR_PHONG_UNLIT) {
             const int32_t dl = el + 16, dv = ev + 16, ds = dl + dv;  // Q14; 16: the vertex values' rounding
@@ -322,6 +374,10 @@ struct PhongTriangle {
             const int32_t room = smin - (((smin + (1 << 14)) * ds) >> 14) - ds - e2 - 2;  // Q14, below 2^16
             const uint32_t m = (1u << 14) - ((static_cast<uint32_t>(chord_n) * static_cast<uint32_t>(chord_n)) >> 15) - 1;  // Q14, down
             if (end < (1 << 15) && room > 0 && static_cast<uint32_t>(room) * m >= p2) highlight = false;
+            if (highlight && end < (1 << 15)) {
+                if (!spreads) spread(u, pv, tl, tv), spreads = true;
+                highlight = !no_highlight(pv, nm, tl + 16, tv + 16, end);
+            }
         }
         // The corner values, each the Q14 vector << 14 (the product's own
         // fraction kept) plus half. N' = r_k N_k: below 1.1 2^28. L' = r_k L_k /
@@ -332,10 +388,7 @@ struct PhongTriangle {
         // each value stays below 1.38 2^28.
         const int32_t il0 = pv[0]->il, iv0 = pv[0]->iv;
         for (int k = 0; k < 3; ++k) {
-            // N (Q14): the corner's attributes, or for a mesh corner without (lazy) its mesh normal.
-            const Vec3s nk = t.attr[k] ? Vec3s{} : u.mesh->normals[t.index[k]];
-            const int32_t nm[3] = {nk.x, nk.y, nk.z};
-            const int32_t* n = t.attr[k] ? t.attr[k] : nm;
+            const int32_t* n = nm[k];
             const phong::Vertex& x = *pv[k];
             const int32_t rk = r[k];
 #if QR_PHONG_LV_PER_VERTEX
@@ -353,7 +406,131 @@ struct PhongTriangle {
             if (highlight)
                 for (int j = 0; j < 3; ++j) o[6 + j] = x.v[j] * sv * 2 + (1 << 13);
         }
-        return !highlight ? 2 : u.material.specular_behind ? 4 : 0;
+        if (!highlight) return 2;
+        phong::HighlightTest& k = u.material.specular_behind ? c4 : c0;
+        highlight_test(u, *pv[0], tl + tv + 32, k);
+        return u.material.specular_behind ? 4 : 0;
+    }
+
+    // Bounds on the chord between the L (and V) directions of any two
+    // fragments of the triangle, Q14, each at most the frame's eps. A
+    // fragment's vector is a positive combination of the corners' (scaled,
+    // truncated) vectors x_k, so its direction lies in their spherical
+    // triangle, whose diameter is its longest side: the chord between two
+    // corners' directions is at most |x_j - x_k| / min(|x_j|, |x_k|) (|a^ -
+    // b^|^2 |a| |b| <= |a - b|^2), with |x_j - x_k| rounded up and 1/|x_k|
+    // the vertex's 2^27 / |x_k| (within 2^-14.5, below 2^15) raised by 3. One edge length
+    // serves both: l_k = (light - P_k) >> ls per component, so the edge |P_j -
+    // P_k| 2^-ls is within |l_j - l_k| + 2 (sqrt 3 for the truncations), and
+    // |v_j - v_k| within that times 2^(ls - es), plus 2.
+    static void spread(const Uniforms& u, const phong::Vertex* const pv[3], int32_t& tl, int32_t& tv) {
+        const int16_t *a = pv[0]->l, *b = pv[1]->l, *c = pv[2]->l;
+        const int32_t d[9] = {a[0] - b[0], a[1] - b[1], a[2] - b[2], b[0] - c[0], b[1] - c[1],
+                              b[2] - c[2], c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        // An edge component of 2^13 or more (an eighth of the largest
+        // distance): no bound but the frame's.
+        uint32_t range = 0;
+        for (int i = 0; i < 9; ++i) range |= static_cast<uint32_t>(d[i] + (1 << 13));
+        if (range >= (1u << 14)) return;
+        uint32_t m2 = 0;  // below 3 2^26
+        for (int e = 0; e < 9; e += 3) {
+            const uint32_t d2 = static_cast<uint32_t>(d[e] * d[e] + d[e + 1] * d[e + 1] + d[e + 2] * d[e + 2]);
+            m2 = d2 > m2 ? d2 : m2;
+        }
+        const uint32_t len = sqrt_above(m2) + 2;  // below 2^13.8
+        const uint32_t il = pv[0]->il > pv[1]->il ? pv[0]->il : pv[1]->il, iv = pv[0]->iv > pv[1]->iv ? pv[0]->iv : pv[1]->iv;
+        const uint32_t il_max = (il > pv[2]->il ? il : pv[2]->il) + 3, iv_max = (iv > pv[2]->iv ? iv : pv[2]->iv) + 3;
+        const int32_t cl = static_cast<int32_t>(((len * il_max) >> 13) + 1);  // below 2^29 before the shift
+        tl = cl < tl ? cl : tl;
+        const int sh = u.light_field.shift - u.eye_field.shift;
+        if (sh > 1 || sh < -16) return;
+        const uint32_t lv = (sh >= 0 ? len << sh : ((len + (1u << -sh) - 1) >> -sh)) + 2;  // below 2^15
+        const int32_t cv = static_cast<int32_t>(((lv * iv_max) >> 13) + 1);  // below 2^30
+        tv = cv < tv ? cv : tv;
+    }
+
+    // An upper bound of sqrt(x) for x < 2^29: x scaled by 4^h into [2^27,
+    // 2^29), where inv_length's y = 2^28 / sqrt is within 2^-13.6 (its seed
+    // within 2^-8 there); s = (x >> 14) y >> 14 is then within 4.4 units of
+    // sqrt (the error, 1.9 units, and two truncations), rounded up after the
+    // scaling.
+    static uint32_t sqrt_above(uint32_t x) {
+        if (x == 0) return 0;
+        const int h = (clz32(x) - 3) >> 1;
+        const uint32_t q = x << (2 * h);
+        const uint32_t s = ((q >> 14) * static_cast<uint32_t>(phong::inv_length(q))) >> 14;
+        return (s + 5 + (1u << h) - 1) >> h;
+    }
+
+    // No fragment reaches the highlight, from each corner pair's products.
+    // At a fragment N = P / |P|, P = sum mu_k N_k (mu_k >= 0, summing to 1;
+    // N_k the mesh normals), and N_j.L lies within dl of a_j = N_j.L_j (the
+    // vertex's N.L; dl: the triangle's eps_L and the vertex values'
+    // rounding), N_k.V within dv of b_k, so
+    //   (N.L)(N.V) = sum_j sum_k mu_j mu_k (N_j.L)(N_k.V) / sum_j sum_k mu_j mu_k N_j.N_k
+    // is at most lambda wherever U_jk + U_kj <= 2 lambda N_j.N_k for every
+    // pair j <= k (U_jk: the largest (N_j.L)(N_k.V) over the two intervals,
+    // max(x+ y+, x- y-) of their upper and lower ends). With |d|^2 = |S|^2 -
+    // 4 (N.L)(N.V) >= room + end^2 (room as above: the smallest |S|^2 less
+    // end^2), lambda = room / 4 leaves every fragment beyond the pow table's
+    // end: 2 (U_jk + U_kj) <= room (N_j.N_k, Q14 rounded down), every term
+    // below 2^31 (U < 1.6 2^28, room < 2^16).
+    static bool no_highlight(const phong::Vertex* const pv[3], const int32_t n[3][3], int32_t dl, int32_t dv, int32_t end) {
+        const int32_t s0 = pv[0]->s2, s1 = pv[1]->s2, s2 = pv[2]->s2;
+        const int32_t smin = s0 < s1 ? (s0 < s2 ? s0 : s2) : (s1 < s2 ? s1 : s2);  // Q14
+        const int32_t ds = dl + dv;
+        const int32_t e2 = (end * end) >> 14;
+        const int32_t room = smin - (((smin + (1 << 14)) * ds) >> 14) - ds - e2 - 2;  // Q14, below 2^16
+        if (room <= 0) return false;
+        uint32_t xh[3], yh[3], xl = 0, yl = 0;  // the intervals' upper ends (x+), the largest lower ends' x-
+        for (int k = 0; k < 3; ++k) {
+            const int32_t a = pv[k]->n_dot_l, b = pv[k]->n_dot_v;
+            xh[k] = a + dl > 0 ? static_cast<uint32_t>(a + dl) : 0, yh[k] = b + dv > 0 ? static_cast<uint32_t>(b + dv) : 0;
+            const uint32_t la = a - dl < 0 ? static_cast<uint32_t>(dl - a) : 0, lb = b - dv < 0 ? static_cast<uint32_t>(dv - b) : 0;
+            xl = la > xl ? la : xl, yl = lb > yl ? lb : yl;
+        }
+        const uint32_t neg = xl * yl;  // bounds every x- y- term
+        const uint32_t rm = static_cast<uint32_t>(room);
+        auto dot = [&](int j, int k) {  // N_j.N_k, Q14 rounded down
+            return (n[j][0] * n[k][0] + n[j][1] * n[k][1] + n[j][2] * n[k][2]) >> 14;
+        };
+        for (int k = 0; k < 3; ++k) {  // the corners first: the likeliest to fail
+            const uint32_t h = xh[k] * yh[k];
+            const int32_t kk = dot(k, k);
+            if (kk <= 0 || 4 * (h > neg ? h : neg) > rm * static_cast<uint32_t>(kk)) return false;
+        }
+        for (int j = 0; j < 3; ++j) {
+            const int k = j == 2 ? 0 : j + 1;
+            const uint32_t h1 = xh[j] * yh[k], h2 = xh[k] * yh[j];
+            const int32_t kk = dot(j, k);
+            if (kk <= 0 || 2 * ((h1 > neg ? h1 : neg) + (h2 > neg ? h2 : neg)) > rm * static_cast<uint32_t>(kk)) return false;
+        }
+        return true;
+    }
+
+    // The fragment program's test for the highlight (Frag<0>, <4>). At a
+    // fragment with unit N, L, V (S = L + V, a = N.L) d = 2 a N - S, and S
+    // lies within ds = eps_L + eps_V + 32 (the vertex values' rounding) of
+    // corner 0's S_0 (the vertex program's unit L + V, Q14), so
+    //   |d| >= |2 a N - S_0| - ds,  |2 a N - S_0|^2 = |S_0|^2 - 4 a (N.S_0 - a)
+    // (any sign of a). The fragment's a (its N^.L^: 1/|N|, 1/|L| within
+    // 2^-13.1 together, 4.4 units of truncations, so within 2^-11.3) and
+    // N.S_0 (q: within 6 units, 1/|N| and two truncations) move a (N.S_0 -
+    // a) by at most 4 2^-11.3 + 6 2^-14 < 2^-8 (|N.S_0 - 2a| <= 4, |a| <= 1).
+    // So |d| stays beyond end (the pow table's end plus the fragment
+    // arithmetic's 2^-9, where the program's x^s is 0) wherever
+    //   a (q - a) <= t = (|S_0|^2 - (end + ds)^2) / 4 - 2^-8   (Q28),
+    // every term below 2^31 (|S_0|^2 <= 4 + rounding, end + ds < 2^15; at the
+    // fragment |a| < 1.01, |q - a| < 3.3).
+    static void highlight_test(const Uniforms& u, const phong::Vertex& x, int32_t ds, phong::HighlightTest& k) {
+        k.t = -(1 << 30);  // never skip
+        for (int j = 0; j < 3; ++j) k.s[j] = ((x.l[j] * x.il) >> 13) + ((x.v[j] * x.iv) >> 13);
+        if (!QR_PHONG_UNLIT || QR_PHONG_LV_PER_VERTEX) return;
+        const int32_t end = u.material.pow_end_d_q14 + 32;
+        if (end + ds >= (1 << 15)) return;
+        const int32_t s0 = static_cast<int32_t>(phong::length2(k.s[0], k.s[1], k.s[2]));  // Q28, below 2^30.1
+        const int32_t t = (s0 - (end + ds) * (end + ds)) / 4 - (1 << 20);
+        if (t > 0) k.t = t;
     }
 
     // Exact: weights r_k = w_0 / w_k as 1 / w_k with one exponent, each

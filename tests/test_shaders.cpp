@@ -90,6 +90,10 @@ struct Worst {
     uint32_t q_min = ~0u, q_max = 0;  // the fast programs' |x|^2 (Q28) of N', L', V' at the fragments  // the largest exact specular term (levels) at a fragment of Frag<2> or <3>
     long fragments = 0, off = 0;  // off: fragments whose rounded level differs
     long triangles[4] = {0, 0, 0, 0};
+    // Frag<0>'s fragments by its per-fragment highlight test (skipped: V and
+    // d not formed), and those whose colour differs from the program without
+    // the test (t below any value: never skipped).
+    long skipped = 0, full = 0, skip_differs = 0;
 };
 Worst fast_programs_error(double shininess, double tilt, int count, uint32_t seed) {
     PhongCase c(shininess);
@@ -157,7 +161,22 @@ Worst fast_programs_error(double shininess, double tilt, int count, uint32_t see
             int32_t rgb[3];
             double got;
             if (variant == 0) {
-                qr::PhongFrag<0>::shade(c.u, {}, v, rgb);
+                qr::PhongFrag<0>::shade(c.u, tri.const_of<0>(), v, rgb);
+                qr::phong::HighlightTest never = tri.const_of<0>();
+                never.t = -(1 << 30);
+                int32_t rgb_full[3];
+                qr::PhongFrag<0>::shade(c.u, never, v, rgb_full);
+                out.skip_differs += rgb[0] != rgb_full[0] || rgb[1] != rgb_full[1] || rgb[2] != rgb_full[2];
+                // The test as the program forms it: a (q - a) against t (phong.h).
+                int32_t x[9];
+                for (int j = 0; j < 9; ++j) x[j] = int32_t(v[j]) >> 14;
+                const int32_t yn = qr::phong::inv_length(qr::phong::length2(x[0], x[1], x[2]));
+                const int32_t yl = qr::phong::inv_length(qr::phong::length2(x[3], x[4], x[5]));
+                const int32_t nl = x[0] * x[3] + x[1] * x[4] + x[2] * x[5];
+                const int32_t a = ((((nl + (1 << 13)) >> 14) * yl) >> 14) * yn >> 14;
+                const qr::phong::HighlightTest& k = tri.const_of<0>();
+                const int32_t q = (((x[0] * k.s[0] + x[1] * k.s[1] + x[2] * k.s[2]) >> 14) * yn) >> 14;
+                if (a > 0) ++(a * (q - a) > k.t ? out.full : out.skipped);
             } else if (variant == 2) {
                 qr::PhongFrag<2>::shade(c.u, {}, v, rgb);
             } else {
@@ -190,7 +209,12 @@ TEST(PhongFast, WithinOneLevelOfTheSeedModel) {
                 w.unlit_specular);
     EXPECT_LE(w.level, 1.0);
     EXPECT_LE(w.off, w.fragments / 100);
-    EXPECT_GT(w.triangles[0], 1000);  // the cases reached the full program
+    EXPECT_GT(w.triangles[0], 500);  // the cases reached the full program
+    // Its per-fragment test changes no colour and skips most of its lit fragments.
+    std::printf("full program: %ld lit fragments skip the highlight, %ld form it\n", w.skipped, w.full);
+    EXPECT_EQ(w.skip_differs, 0);
+    EXPECT_GT(w.skipped, 2 * w.full);
+    EXPECT_GT(w.full, 1000);
     EXPECT_GT(w.triangles[2] + w.triangles[3], 100);  // and the unlit ones
     // The unlit programs' bound (phong.h, PhongTriangle::fast): no fragment of
     // theirs is nearer the highlight than the pow table's end, where the
