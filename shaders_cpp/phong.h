@@ -254,16 +254,14 @@ inline const int32_t* attributes_of(const Uniforms& u, uint16_t index, int32_t o
 }
 
 struct PhongTriangle {
-    PhongFrag<0>::Const c0;
+    phong::HighlightTest c0;  // Frag<0>'s and Frag<4>'s (one of them draws the triangle)
     PhongFrag<1>::Const c1;
     PhongFrag<2>::Const c2;
     PhongFrag<3>::Const c3;
-    PhongFrag<4>::Const c4;
 
     template <int V>
     const typename PhongFrag<V>::Const& const_of() const {
-        if constexpr (V == 4) return c4;
-        else if constexpr (V == 0) return c0;
+        if constexpr (V == 0 || V == 4) return c0;
         else if constexpr (V == 1) return c1;
         else if constexpr (V == 2) return c2;
         else return c3;
@@ -283,7 +281,7 @@ struct PhongTriangle {
     }
 
     // The fast programs (Frag<0>, <2>, <3>), or -1 where they do not apply.
-    int fast(const Uniforms& u, const TriangleIn& t, const phong::Vertex* const pv[3], Corners& out) {
+    __attribute__((always_inline)) int fast(const Uniforms& u, const TriangleIn& t, const phong::Vertex* const pv[3], Corners& out) {
         // The highlight bound: how far N.L and d can move inside the triangle
         // (Q14), from the normals' spread and the frame's eps for L and V.
         const int32_t chord_n = t.face->normal_chord;
@@ -407,8 +405,7 @@ struct PhongTriangle {
                 for (int j = 0; j < 3; ++j) o[6 + j] = x.v[j] * sv * 2 + (1 << 13);
         }
         if (!highlight) return 2;
-        phong::HighlightTest& k = u.material.specular_behind ? c4 : c0;
-        highlight_test(u, *pv[0], tl + tv + 32, k);
+        highlight_test(u, *pv[0], tl + tv + 32, c0);
         return u.material.specular_behind ? 4 : 0;
     }
 
