@@ -35,13 +35,17 @@ struct PhongCase {
     qr::FixedMesh scene{};
     double ka = 0.15, kd = 0.55, ks = 0.3;
 
-    explicit PhongCase(double shininess) : pow(qr::host::make_pow_table(shininess)) {
+    bool behind;
+
+    explicit PhongCase(double shininess, bool specular_behind = false)
+        : pow(qr::host::make_pow_table(shininess)), behind(specular_behind) {
         for (int c = 0; c < 3; ++c) {
             fm.ambient[c] = int32_t(std::lround(ka * 65536));
             fm.diffuse[c] = int32_t(std::lround(kd * 65536));
             fm.specular[c] = int32_t(std::lround(ks * 65536));
         }
         fm.pow = pow.view();
+        fm.specular_behind = specular_behind;
         u.material = qr::material_levels(fm);
         u.light_in_object = {0, 30 << 11, 0};
         u.eye_in_object = {0, int32_t(4.8 * 2048), 27 << 11};
@@ -68,8 +72,8 @@ double exact_level(const PhongCase& c, const Dvec n[3], const Dvec p[3], const d
     const Dvec Nu = unit(N), L = unit(light - P), V = unit(eye - P);
     const double nl = dot(Nu, L);
     double I = c.ka;
-    if (nl > 0) {
-        I += c.kd * nl;
+    if (nl > 0 || c.behind) {  // specular_behind: the specular term where N.L <= 0 too
+        I += c.kd * std::max(nl, 0.0);
         const Dvec R = (2 * nl) * Nu - L;
         const double rv = dot(R, V);
         I += c.ks * std::pow(std::max(rv, 0.0), c.pow.exponent);
@@ -89,14 +93,14 @@ struct Worst {
     double unlit_specular = 0;
     uint32_t q_min = ~0u, q_max = 0;  // the fast programs' |x|^2 (Q28) of N', L', V' at the fragments  // the largest exact specular term (levels) at a fragment of Frag<2> or <3>
     long fragments = 0, off = 0;  // off: fragments whose rounded level differs
-    long triangles[4] = {0, 0, 0, 0};
+    long triangles[5] = {0, 0, 0, 0, 0};
     // Frag<0>'s fragments by its per-fragment highlight test (skipped: V and
     // d not formed), and those whose colour differs from the program without
     // the test (t below any value: never skipped).
     long skipped = 0, full = 0, skip_differs = 0;
 };
-Worst fast_programs_error(double shininess, double tilt, int count, uint32_t seed) {
-    PhongCase c(shininess);
+Worst fast_programs_error(double shininess, double tilt, int count, uint32_t seed, bool behind = false) {
+    PhongCase c(shininess, behind);
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> U(-1, 1);
     Worst out;
@@ -149,7 +153,7 @@ Worst fast_programs_error(double shininess, double tilt, int count, uint32_t see
             // screen barycentrics are the perspective weights' l_k / w_k ratios
             // inverted; for the comparison use the screen weights directly.
             uint32_t v[qr::kMaxVaryings];
-            const int nv = variant == 0 ? qr::PhongFrag<0>::kVaryings : variant == 2 ? qr::PhongFrag<2>::kVaryings : 0;
+            const int nv = variant == 0 || variant == 4 ? qr::PhongFrag<0>::kVaryings : variant == 2 ? qr::PhongFrag<2>::kVaryings : 0;
             for (int j = 0; j < nv; ++j)
                 v[j] = uint32_t(int64_t(std::llround(l[0] * corners.v[0][j] + l[1] * corners.v[1][j] + l[2] * corners.v[2][j])));
             // The seed table's range (phong::inv_length): each vector's |x|^2
@@ -160,12 +164,17 @@ Worst fast_programs_error(double shininess, double tilt, int count, uint32_t see
             }
             int32_t rgb[3];
             double got;
-            if (variant == 0) {
-                qr::PhongFrag<0>::shade(c.u, tri.const_of<0>(), v, rgb);
+            if (variant == 0 || variant == 4) {
                 qr::phong::HighlightTest never = tri.const_of<0>();
                 never.t = -(1 << 30);
                 int32_t rgb_full[3];
-                qr::PhongFrag<0>::shade(c.u, never, v, rgb_full);
+                if (variant == 0) {
+                    qr::PhongFrag<0>::shade(c.u, tri.const_of<0>(), v, rgb);
+                    qr::PhongFrag<0>::shade(c.u, never, v, rgb_full);
+                } else {
+                    qr::PhongFrag<4>::shade(c.u, tri.const_of<4>(), v, rgb);
+                    qr::PhongFrag<4>::shade(c.u, never, v, rgb_full);
+                }
                 out.skip_differs += rgb[0] != rgb_full[0] || rgb[1] != rgb_full[1] || rgb[2] != rgb_full[2];
                 // The test as the program forms it: a (q - a) against t (phong.h).
                 int32_t x[9];
@@ -176,7 +185,7 @@ Worst fast_programs_error(double shininess, double tilt, int count, uint32_t see
                 const int32_t a = ((((nl + (1 << 13)) >> 14) * yl) >> 14) * yn >> 14;
                 const qr::phong::HighlightTest& k = tri.const_of<0>();
                 const int32_t q = (((x[0] * k.s[0] + x[1] * k.s[1] + x[2] * k.s[2]) >> 14) * yn) >> 14;
-                if (a > 0) ++(a * (q - a) > k.t ? out.full : out.skipped);
+                if (a > 0 || behind) ++(a * (q - a) > k.t ? out.full : out.skipped);
             } else if (variant == 2) {
                 qr::PhongFrag<2>::shade(c.u, {}, v, rgb);
             } else {
@@ -187,7 +196,7 @@ Worst fast_programs_error(double shininess, double tilt, int count, uint32_t see
             // perspective-correct point has weights l_k / w_k.
             double spec = 0;
             const double e = std::fabs(got - std::round(exact_level(c, n, p, w, l, &spec)));
-            if (variant != 0) out.unlit_specular = std::max(out.unlit_specular, spec);
+            if (variant != 0 && variant != 4) out.unlit_specular = std::max(out.unlit_specular, spec);
             out.level = std::max(out.level, e);
             ++out.fragments;
             out.off += e > 0;
@@ -223,6 +232,29 @@ TEST(PhongFast, WithinOneLevelOfTheSeedModel) {
     std::printf("|x|^2 of the fast programs' vectors in [%.3f, %.3f]\n", w.q_min / 268435456.0, w.q_max / 268435456.0);
     EXPECT_GE(w.q_min, uint32_t(0.27 * (1 << 28)));
     EXPECT_LT(w.q_max, 1u << 29);
+}
+
+// The same with a wider spread of the normals (tilted by up to 0.5: the
+// pairwise no-highlight bound on large chords) and with specular_behind (the
+// specular term where N.L <= 0 too: Frag<4>, its per-fragment test on either
+// sign of N.L, no facing-away program).
+TEST(PhongFast, WideNormalsAndSpecularBehind) {
+    for (const bool behind : {false, true}) {
+        const Worst w = fast_programs_error(100, 0.5, 20000, 2, behind);
+        std::printf("%s: worst %.0f level, %.3f%% of %ld fragments off by one; triangles by program: %ld %ld %ld %ld %ld; "
+                    "largest exact specular term in the unlit programs %.2g level; full program: %ld skip, %ld form d\n",
+                    behind ? "specular_behind" : "default", w.level, 100.0 * w.off / w.fragments, w.fragments, w.triangles[0],
+                    w.triangles[1], w.triangles[2], w.triangles[3], w.triangles[4], w.unlit_specular, w.skipped, w.full);
+        EXPECT_LE(w.level, 1.0);
+        EXPECT_LE(w.off, w.fragments / 100);
+        EXPECT_LT(w.unlit_specular, 0.001);
+        EXPECT_EQ(w.skip_differs, 0);
+        EXPECT_GT(w.triangles[behind ? 4 : 0], 500);
+        EXPECT_GT(w.triangles[2], 500);
+        EXPECT_GT(w.skipped, 1000);
+        EXPECT_GT(w.full, 1000);
+        if (behind) EXPECT_EQ(w.triangles[0] + w.triangles[3], 0);
+    }
 }
 
 }  // namespace
