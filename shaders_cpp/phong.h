@@ -372,7 +372,7 @@ struct PhongTriangle {
             const int32_t room = smin - (((smin + (1 << 14)) * ds) >> 14) - ds - e2 - 2;  // Q14, below 2^16
             const uint32_t m = (1u << 14) - ((static_cast<uint32_t>(chord_n) * static_cast<uint32_t>(chord_n)) >> 15) - 1;  // Q14, down
             if (end < (1 << 15) && room > 0 && static_cast<uint32_t>(room) * m >= p2) highlight = false;
-            if (highlight && end < (1 << 15)) {
+            if (!QR_PHONG_LV_PER_VERTEX && highlight && end < (1 << 15)) {  // (its bounds take the seed's unit L, V)
                 if (!spreads) spread(u, pv, tl, tv), spreads = true;
                 highlight = !no_highlight(pv, nm, tl + 16, tv + 16, end);
             }
