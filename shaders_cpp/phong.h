@@ -18,7 +18,7 @@
 //     0.52, and |L|, |V| (r_k |L_k| / |L_0| at the corners, within 1 +- eps
 //     of r_k, and the interpolation's shortening cos(eps)) in
 //     [0.65, 1.38], inside the table. Per fragment, a test of 5 products
-//     against a per-triangle threshold (PhongTriangle::highlight_test)
+//     against a per-triangle threshold (PhongTriangle::highlight_room)
 //     proves most fragments beyond the pow table's end, where x^s is 0:
 //     they skip V's normalisation, d and the specular term, with the same
 //     colour as the full path.
@@ -26,9 +26,10 @@
 //     term, for a triangle where no fragment can reach the highlight: |S|^2 -
 //     4 (N.L)(N.V) (= |d|^2) stays above the square of the pow table's end,
 //     where x^s is 0, with N.L and N.V bounded over the triangle from its
-//     corners' values, the normals' spread and how far L and V turn (the
-//     frame's eps, or the triangle's own spread of directions when that
-//     bound fails: PhongTriangle::no_highlight).
+//     corners' values, the normals' spread and the frame's eps; where that
+//     fails, Frag<0>'s fragment test holds over the whole triangle, from each
+//     pair of corners and the triangle's own spread of L and V
+//     (PhongTriangle::no_highlight, spread).
 //   Frag<4>, Frag<0> for a material with specular_behind: the specular
 //     term where N.L <= 0 too (the seed's literally), chosen per triangle so
 //     the default's pixel loop does not test the flag.
@@ -107,9 +108,9 @@ struct Vertex {
 static_assert(sizeof(Vertex) % 4 == 0, "phong::Vertex: whole words");
 
 // The full programs' per-fragment test for the highlight
-// (PhongTriangle::highlight_test): S = L^ + V^ at corner 0 (Q14) and the
-// largest N^.S (Q14) at which a fragment is sure to have no specular term;
-// fragments at or below it skip V and d.
+// (PhongTriangle::highlight_room): S = L^ + V^ at corner 0 (Q14) and the
+// largest a (N^.S - a) (a = N^.L^, Q28) at which a fragment is sure to have
+// no specular term; fragments at or below it skip V and d.
 struct HighlightTest {
     int32_t s[3];
     int32_t t;
@@ -347,6 +348,8 @@ struct PhongTriangle {
             }
         }
         bool highlight = true;
+        int32_t hroom = -1;  // highlight_room's, once known
+        bool have_room = false;
         if (QR_PHONG_UNLIT) {
             const int32_t dl = el + 16, dv = ev + 16, ds = dl + dv;  // Q14; 16: the vertex values' rounding
             const int32_t a0 = pv[0]->n_dot_l, a1 = pv[1]->n_dot_l, a2 = pv[2]->n_dot_l;
@@ -374,7 +377,8 @@ struct PhongTriangle {
             if (end < (1 << 15) && room > 0 && static_cast<uint32_t>(room) * m >= p2) highlight = false;
             if (!QR_PHONG_LV_PER_VERTEX && highlight && end < (1 << 15)) {  // (its bounds take the seed's unit L, V)
                 if (!spreads) spread(u, pv, tl, tv), spreads = true;
-                highlight = !no_highlight(pv, nm, tl + 16, tv + 16, end);
+                hroom = highlight_room(u, *pv[0], tl + tv + 32, this->c0.s), have_room = true;
+                highlight = !(hroom > 0 && no_highlight(pv, nm, this->c0.s, tl + 16, hroom));
             }
         }
         // The corner values, each the Q14 vector << 14 (the product's own
@@ -405,7 +409,8 @@ struct PhongTriangle {
                 for (int j = 0; j < 3; ++j) o[6 + j] = x.v[j] * sv * 2 + (1 << 13);
         }
         if (!highlight) return 2;
-        highlight_test(u, *pv[0], tl + tv + 32, c0);
+        if (!have_room) hroom = highlight_room(u, *pv[0], tl + tv + 32, c0.s);
+        c0.t = hroom > (1 << 20) ? hroom - (1 << 20) : -(1 << 30);
         return u.material.specular_behind ? 4 : 0;
     }
 
@@ -459,75 +464,71 @@ struct PhongTriangle {
         return (s + 5 + (1u << h) - 1) >> h;
     }
 
-    // No fragment reaches the highlight, from each corner pair's products.
-    // At a fragment N = P / |P|, P = sum mu_k N_k (mu_k >= 0, summing to 1;
-    // N_k the mesh normals), and N_j.L lies within dl of a_j = N_j.L_j (the
-    // vertex's N.L; dl: the triangle's eps_L and the vertex values'
-    // rounding), N_k.V within dv of b_k, so
-    //   (N.L)(N.V) = sum_j sum_k mu_j mu_k (N_j.L)(N_k.V) / sum_j sum_k mu_j mu_k N_j.N_k
-    // is at most lambda wherever U_jk + U_kj <= 2 lambda N_j.N_k for every
-    // pair j <= k (U_jk: the largest (N_j.L)(N_k.V) over the two intervals,
-    // max(x+ y+, x- y-) of their upper and lower ends). With |d|^2 = |S|^2 -
-    // 4 (N.L)(N.V) >= room + end^2 (room as above: the smallest |S|^2 less
-    // end^2), lambda = room / 4 leaves every fragment beyond the pow table's
-    // end: 2 (U_jk + U_kj) <= room (N_j.N_k, Q14 rounded down), every term
-    // below 2^31 (U < 1.6 2^28, room < 2^16).
-    static bool no_highlight(const phong::Vertex* const pv[3], const int32_t n[3][3], int32_t dl, int32_t dv, int32_t end) {
-        const int32_t s0 = pv[0]->s2, s1 = pv[1]->s2, s2 = pv[2]->s2;
-        const int32_t smin = s0 < s1 ? (s0 < s2 ? s0 : s2) : (s1 < s2 ? s1 : s2);  // Q14
-        const int32_t ds = dl + dv;
-        const int32_t e2 = (end * end) >> 14;
-        const int32_t room = smin - (((smin + (1 << 14)) * ds) >> 14) - ds - e2 - 2;  // Q14, below 2^16
-        if (room <= 0) return false;
+    // No fragment of the triangle reaches the highlight: the fragment test
+    // of highlight_room (a (N.S_0 - a) at most room, a = N.L, for the exact
+    // unit vectors) over the whole triangle, from each pair of corners. At a
+    // fragment N = P / |P|, P = sum mu_k N_k (mu_k >= 0, summing to 1; N_k the
+    // mesh normals), and a (N.S_0 - a) = (N.L)(N.W) with W = S_0 - L, so
+    //   (N.L)(N.W) = sum_j sum_k mu_j mu_k (N_j.L)(N_k.W) / sum_j sum_k mu_j mu_k N_j.N_k,
+    // at most lambda wherever U_jk + U_kj <= 2 lambda N_j.N_k for every pair
+    // j <= k, U_jk the largest (N_j.L)(N_k.W) over their intervals: N_j.L
+    // within dl (the triangle's eps_L and the vertex values' rounding) of
+    // a_j = N_j.L_j (the vertex's N.L), N_k.W = N_k.S_0 - N_k.L within dl + 1
+    // of c_k - a_k (c_k = N_k.S_0 rounded); U_jk = max(x+ y+, x- y-) of the
+    // intervals' upper and lower ends (x- y- bounded by the largest of each).
+    // lambda = room: U_jk + U_kj <= (2 room, Q14 rounded down) (N_j.N_k, Q14
+    // rounded down); every term below 2^31 (x < 1.3 2^14, y < 3.3 2^14).
+    static bool no_highlight(const phong::Vertex* const pv[3], const int32_t n[3][3], const int32_t st[3], int32_t dl, int32_t room) {
         uint32_t xh[3], yh[3], xl = 0, yl = 0;  // the intervals' upper ends (x+), the largest lower ends' x-
+        const int32_t dw = dl + 1;
         for (int k = 0; k < 3; ++k) {
-            const int32_t a = pv[k]->n_dot_l, b = pv[k]->n_dot_v;
-            xh[k] = a + dl > 0 ? static_cast<uint32_t>(a + dl) : 0, yh[k] = b + dv > 0 ? static_cast<uint32_t>(b + dv) : 0;
-            const uint32_t la = a - dl < 0 ? static_cast<uint32_t>(dl - a) : 0, lb = b - dv < 0 ? static_cast<uint32_t>(dv - b) : 0;
+            const int32_t a = pv[k]->n_dot_l;
+            const int32_t b = ((n[k][0] * st[0] + n[k][1] * st[1] + n[k][2] * st[2] + (1 << 13)) >> 14) - a;  // N_k.S_0 - a_k
+            xh[k] = a + dl > 0 ? static_cast<uint32_t>(a + dl) : 0, yh[k] = b + dw > 0 ? static_cast<uint32_t>(b + dw) : 0;
+            const uint32_t la = a - dl < 0 ? static_cast<uint32_t>(dl - a) : 0, lb = b - dw < 0 ? static_cast<uint32_t>(dw - b) : 0;
             xl = la > xl ? la : xl, yl = lb > yl ? lb : yl;
         }
         const uint32_t neg = xl * yl;  // bounds every x- y- term
-        const uint32_t rm = static_cast<uint32_t>(room);
+        const uint32_t rm = static_cast<uint32_t>(room) >> 13;  // 2 lambda, Q14
         auto dot = [&](int j, int k) {  // N_j.N_k, Q14 rounded down
             return (n[j][0] * n[k][0] + n[j][1] * n[k][1] + n[j][2] * n[k][2]) >> 14;
         };
         for (int k = 0; k < 3; ++k) {  // the corners first: the likeliest to fail
             const uint32_t h = xh[k] * yh[k];
             const int32_t kk = dot(k, k);
-            if (kk <= 0 || 4 * (h > neg ? h : neg) > rm * static_cast<uint32_t>(kk)) return false;
+            if (kk <= 0 || 2 * (h > neg ? h : neg) > rm * static_cast<uint32_t>(kk)) return false;
         }
         for (int j = 0; j < 3; ++j) {
             const int k = j == 2 ? 0 : j + 1;
             const uint32_t h1 = xh[j] * yh[k], h2 = xh[k] * yh[j];
             const int32_t kk = dot(j, k);
-            if (kk <= 0 || 2 * ((h1 > neg ? h1 : neg) + (h2 > neg ? h2 : neg)) > rm * static_cast<uint32_t>(kk)) return false;
+            if (kk <= 0 || (h1 > neg ? h1 : neg) + (h2 > neg ? h2 : neg) > rm * static_cast<uint32_t>(kk)) return false;
         }
         return true;
     }
 
-    // The fragment program's test for the highlight (Frag<0>, <4>). At a
+    // The highlight test (the fragment programs', no_highlight's). At a
     // fragment with unit N, L, V (S = L + V, a = N.L) d = 2 a N - S, and S
     // lies within ds = eps_L + eps_V + 32 (the vertex values' rounding) of
     // corner 0's S_0 (the vertex program's unit L + V, Q14), so
     //   |d| >= |2 a N - S_0| - ds,  |2 a N - S_0|^2 = |S_0|^2 - 4 a (N.S_0 - a)
-    // (any sign of a). The fragment's a (its N^.L^: 1/|N|, 1/|L| within
-    // 2^-13.1 together, 4.4 units of truncations, so within 2^-11.3) and
-    // N.S_0 (q: within 6 units, 1/|N| and two truncations) move a (N.S_0 -
-    // a) by at most 4 2^-11.3 + 6 2^-14 < 2^-8 (|N.S_0 - 2a| <= 4, |a| <= 1).
-    // So |d| stays beyond end (the pow table's end plus the fragment
-    // arithmetic's 2^-9, where the program's x^s is 0) wherever
-    //   a (q - a) <= t = (|S_0|^2 - (end + ds)^2) / 4 - 2^-8   (Q28),
-    // every term below 2^31 (|S_0|^2 <= 4 + rounding, end + ds < 2^15; at the
-    // fragment |a| < 1.01, |q - a| < 3.3).
-    static void highlight_test(const Uniforms& u, const phong::Vertex& x, int32_t ds, phong::HighlightTest& k) {
-        k.t = -(1 << 30);  // never skip
-        for (int j = 0; j < 3; ++j) k.s[j] = ((x.l[j] * x.il) >> 13) + ((x.v[j] * x.iv) >> 13);
-        if (!QR_PHONG_UNLIT || QR_PHONG_LV_PER_VERTEX) return;
+    // (any sign of a). So |d| stays beyond end (the pow table's end plus the
+    // fragment arithmetic's 2^-9, where the program's x^s is 0) wherever
+    //   a (N.S_0 - a) <= room = (|S_0|^2 - (end + ds)^2) / 4   (Q28),
+    // returned (-1: no test; S_0 written in every case), every term below
+    // 2^31 (|S_0|^2 <= 4 + rounding, end + ds < 2^15). Per fragment (Frag<0>,
+    // <4>: Const::t) the computed a (its N^.L^: 1/|N|, 1/|L| within 2^-13.1
+    // together, 4.4 units of truncations, so within 2^-11.3) and q = N^.S_0
+    // (within 6 units: 1/|N| and two truncations) move a (q - a) by at most
+    // 4 2^-11.3 + 6 2^-14 < 2^-8 (|N.S_0 - 2a| <= 4, |a| <= 1): t = room -
+    // 2^-8, the product below 2^31 at the fragment (|a| < 1.01, |q - a| < 3.3).
+    static int32_t highlight_room(const Uniforms& u, const phong::Vertex& x, int32_t ds, int32_t s[3]) {
+        for (int j = 0; j < 3; ++j) s[j] = ((x.l[j] * x.il) >> 13) + ((x.v[j] * x.iv) >> 13);
+        if (!QR_PHONG_UNLIT || QR_PHONG_LV_PER_VERTEX) return -1;
         const int32_t end = u.material.pow_end_d_q14 + 32;
-        if (end + ds >= (1 << 15)) return;
-        const int32_t s0 = static_cast<int32_t>(phong::length2(k.s[0], k.s[1], k.s[2]));  // Q28, below 2^30.1
-        const int32_t t = (s0 - (end + ds) * (end + ds)) / 4 - (1 << 20);
-        if (t > 0) k.t = t;
+        if (end + ds >= (1 << 15)) return -1;
+        const int32_t s0 = static_cast<int32_t>(phong::length2(s[0], s[1], s[2]));  // Q28, below 2^30.1
+        return (s0 - (end + ds) * (end + ds)) / 4;
     }
 
     // Exact: weights r_k = w_0 / w_k as 1 / w_k with one exponent, each
