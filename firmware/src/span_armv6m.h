@@ -52,6 +52,94 @@ struct LevelJob {
 };
 static_assert(offsetof(LevelJob, hidden) == 32 && offsetof(LevelJob, to6) == 44, "LevelJob layout");
 
+// level_spans' and flat_spans' span start (label 20): with r0 the job, the
+// span's fragments counted, its first pixel in r5, its last in r12, l1 in r4,
+// l2 in r6 (r1-r3 and r7 clobbered).
+#define QR_SPAN_START \
+        "20:\n\t"  /* the next span: r2 y, r3 x0, r4 x1 */ \
+        "ldr r1, [r0, #0]\n\t" \
+        "ldmia r1!, {r2, r3, r4}\n\t" \
+        "str r1, [r0, #0]\n\t" \
+        "subs r5, r4, r3\n\t" \
+        "adds r5, #1\n\t" \
+        "ldr r6, [r0, #36]\n\t" \
+        "adds r6, r6, r5\n\t" \
+        "str r6, [r0, #36]\n\t" \
+        "ldr r5, [r0, #24]\n\t"  /* its row, its last pixel (r12) and its first (r5) */ \
+        "muls r5, r2\n\t" \
+        "ldr r6, [r0, #20]\n\t" \
+        "adds r5, r5, r6\n\t" \
+        "lsls r4, r4, #1\n\t" \
+        "adds r4, r4, r5\n\t" \
+        "mov r12, r4\n\t" \
+        "lsls r6, r3, #1\n\t" \
+        "adds r5, r5, r6\n\t" \
+        "ldr r1, [r0, #8]\n\t"  /* l1 = ((e2 + x0 ex2 + y ey2) >> shift) inv >> 15 (unsigned), in r4 */ \
+        "ldr r4, [r1, #4]\n\t" \
+        "muls r4, r3\n\t" \
+        "ldr r6, [r1, #8]\n\t" \
+        "muls r6, r2\n\t" \
+        "adds r4, r4, r6\n\t" \
+        "ldr r6, [r1, #0]\n\t" \
+        "adds r4, r4, r6\n\t" \
+        "ldr r6, [r1, #24]\n\t" \
+        "lsrs r4, r6\n\t" \
+        "ldr r7, [r1, #28]\n\t" \
+        "muls r4, r7\n\t" \
+        "lsrs r4, r4, #15\n\t" \
+        "ldr r6, [r1, #16]\n\t"  /* l2 from e0, ex0, ey0, in r6 */ \
+        "muls r6, r3\n\t" \
+        "ldr r3, [r1, #20]\n\t" \
+        "muls r3, r2\n\t" \
+        "adds r6, r6, r3\n\t" \
+        "ldr r3, [r1, #12]\n\t" \
+        "adds r6, r6, r3\n\t" \
+        "ldr r3, [r1, #24]\n\t" \
+        "lsrs r6, r3\n\t" \
+        "muls r6, r7\n\t" \
+        "lsrs r6, r6, #15\n\t"
+
+// The value of the plane at r1 at the span's start, l1 in r4 and l2 in r6:
+// base + ((l1 d1 + l2 d2) >> row_shift), into DST (r2, r3 clobbered).
+#define QR_STR(x) #x
+#define QR_PLANE_AT(DST, BASE, D1, D2, RS) \
+        "ldr r2, [r1, #" QR_STR(D1) "]\n\t" \
+        "muls r2, r4\n\t" \
+        "ldr r3, [r1, #" QR_STR(D2) "]\n\t" \
+        "muls r3, r6\n\t" \
+        "adds r2, r2, r3\n\t" \
+        "ldr r3, [r1, #" QR_STR(RS) "]\n\t" \
+        "asrs r2, r3\n\t" \
+        "ldr r3, [r1, #" QR_STR(BASE) "]\n\t" \
+        "adds " QR_STR(DST) ", r2, r3\n\t"
+
+// After a span: the next one (label 20) while spans are left, else out (label 10).
+#define QR_SPAN_NEXT \
+        "ldr r0, [sp]\n\t"  /* the spans left */ \
+        "ldr r1, [r0, #4]\n\t" \
+        "subs r1, #1\n\t" \
+        "str r1, [r0, #4]\n\t" \
+        "bne 20b\n\t" \
+        "b 10f\n\t"
+
+// Label 5, a fragment behind the buffer: counted, then the steps (label 9).
+#define QR_SPAN_HIDDEN \
+        "5:\n\t"  /* hidden */ \
+        "ldr r6, [sp]\n\t" \
+        "ldr r7, [r6, #32]\n\t" \
+        "adds r7, #1\n\t" \
+        "str r7, [r6, #32]\n\t" \
+        "b 9b\n\t"
+
+// Label 10: the asm's frame, r7 and lr restored.
+#define QR_SPAN_LEAVE \
+        "10:\n\t" \
+        "add sp, #8\n\t" \
+        "pop {r6, r7}\n\t"  /* the saved r7 and lr */ \
+        "mov lr, r7\n\t" \
+        "mov r7, r6\n\t" \
+        ".syntax divided\n\t"  /* GCC's mode for inline asm */
+
 // Every span of the job: its start (l1, l2 from the edge functions, then
 // base + ((l1 d1 + l2 d2) >> row_shift) for the depth and each level, as
 // run_spans does), then its pixels.
@@ -77,89 +165,16 @@ inline void level_spans(LevelJob* job) {
         "mov r11, r2\n\t"
         "ldr r2, [r0, #44]\n\t"
         "mov lr, r2\n\t"
-        "20:\n\t"  // the next span: r2 y, r3 x0, r4 x1
-        "ldr r1, [r0, #0]\n\t"
-        "ldmia r1!, {r2, r3, r4}\n\t"
-        "str r1, [r0, #0]\n\t"
-        "subs r5, r4, r3\n\t"
-        "adds r5, #1\n\t"
-        "ldr r6, [r0, #36]\n\t"
-        "adds r6, r6, r5\n\t"
-        "str r6, [r0, #36]\n\t"
-        "ldr r5, [r0, #24]\n\t"  // its row, its last pixel (r12) and its first (r5)
-        "muls r5, r2\n\t"
-        "ldr r6, [r0, #20]\n\t"
-        "adds r5, r5, r6\n\t"
-        "lsls r4, r4, #1\n\t"
-        "adds r4, r4, r5\n\t"
-        "mov r12, r4\n\t"
-        "lsls r6, r3, #1\n\t"
-        "adds r5, r5, r6\n\t"
-        "ldr r1, [r0, #8]\n\t"  // l1 = ((e2 + x0 ex2 + y ey2) >> shift) inv >> 15 (unsigned), in r4
-        "ldr r4, [r1, #4]\n\t"
-        "muls r4, r3\n\t"
-        "ldr r6, [r1, #8]\n\t"
-        "muls r6, r2\n\t"
-        "adds r4, r4, r6\n\t"
-        "ldr r6, [r1, #0]\n\t"
-        "adds r4, r4, r6\n\t"
-        "ldr r6, [r1, #24]\n\t"
-        "lsrs r4, r6\n\t"
-        "ldr r7, [r1, #28]\n\t"
-        "muls r4, r7\n\t"
-        "lsrs r4, r4, #15\n\t"
-        "ldr r6, [r1, #16]\n\t"  // l2 from e0, ex0, ey0, in r6
-        "muls r6, r3\n\t"
-        "ldr r3, [r1, #20]\n\t"
-        "muls r3, r2\n\t"
-        "adds r6, r6, r3\n\t"
-        "ldr r3, [r1, #12]\n\t"
-        "adds r6, r6, r3\n\t"
-        "ldr r3, [r1, #24]\n\t"
-        "lsrs r6, r3\n\t"
-        "muls r6, r7\n\t"
-        "lsrs r6, r6, #15\n\t"
+        QR_SPAN_START
         "ldr r1, [r0, #16]\n\t"  // the levels' starts, the last first, on the stack
-        "ldr r2, [r1, #44]\n\t"
-        "muls r2, r4\n\t"
-        "ldr r3, [r1, #48]\n\t"
-        "muls r3, r6\n\t"
-        "adds r2, r2, r3\n\t"
-        "ldr r3, [r1, #52]\n\t"
-        "asrs r2, r3\n\t"
-        "ldr r3, [r1, #40]\n\t"
-        "adds r2, r2, r3\n\t"
+        QR_PLANE_AT(r2, 40, 44, 48, 52)
         "push {r2}\n\t"
-        "ldr r2, [r1, #24]\n\t"
-        "muls r2, r4\n\t"
-        "ldr r3, [r1, #28]\n\t"
-        "muls r3, r6\n\t"
-        "adds r2, r2, r3\n\t"
-        "ldr r3, [r1, #32]\n\t"
-        "asrs r2, r3\n\t"
-        "ldr r3, [r1, #20]\n\t"
-        "adds r2, r2, r3\n\t"
+        QR_PLANE_AT(r2, 20, 24, 28, 32)
         "push {r2}\n\t"
-        "ldr r2, [r1, #4]\n\t"
-        "muls r2, r4\n\t"
-        "ldr r3, [r1, #8]\n\t"
-        "muls r3, r6\n\t"
-        "adds r2, r2, r3\n\t"
-        "ldr r3, [r1, #12]\n\t"
-        "asrs r2, r3\n\t"
-        "ldr r3, [r1, #0]\n\t"
-        "adds r2, r2, r3\n\t"
+        QR_PLANE_AT(r2, 0, 4, 8, 12)
         "push {r2}\n\t"
         "ldr r1, [r0, #12]\n\t"  // the depth's
-        "ldr r2, [r1, #4]\n\t"
-        "muls r2, r4\n\t"
-        "ldr r3, [r1, #8]\n\t"
-        "muls r3, r6\n\t"
-        "adds r2, r2, r3\n\t"
-        "ldr r3, [r1, #12]\n\t"
-        "asrs r2, r3\n\t"
-        "ldr r3, [r1, #0]\n\t"
-        "adds r2, r2, r3\n\t"
+        QR_PLANE_AT(r2, 0, 4, 8, 12)
         "push {r2}\n\t"
         "ldr r7, [r0, #40]\n\t"
         "movs r0, r5\n\t"
@@ -201,18 +216,8 @@ inline void level_spans(LevelJob* job) {
         "adds r0, #2\n\t"
         "cmp r0, r12\n\t"
         "bls 1b\n\t"
-        "ldr r0, [sp]\n\t"  // the spans left
-        "ldr r1, [r0, #4]\n\t"
-        "subs r1, #1\n\t"
-        "str r1, [r0, #4]\n\t"
-        "bne 20b\n\t"
-        "b 10f\n\t"
-        "5:\n\t"  // hidden
-        "ldr r6, [sp]\n\t"
-        "ldr r7, [r6, #32]\n\t"
-        "adds r7, #1\n\t"
-        "str r7, [r6, #32]\n\t"
-        "b 9b\n\t"
+        QR_SPAN_NEXT
+        QR_SPAN_HIDDEN
         "6:\n\t"  // a level outside [0, 255]: 0 below, 255 above
         "asrs r6, r2, #31\n\t"
         "mvns r6, r6\n\t"
@@ -228,12 +233,7 @@ inline void level_spans(LevelJob* job) {
         "mvns r6, r6\n\t"
         "lsrs r6, r6, #24\n\t"
         "b 4b\n\t"
-        "10:\n\t"
-        "add sp, #8\n\t"
-        "pop {r6, r7}\n\t"  // the saved r7 and lr
-        "mov lr, r7\n\t"
-        "mov r7, r6\n\t"
-        ".syntax divided\n\t"  // GCC's mode for inline asm
+        QR_SPAN_LEAVE
         : "+l"(r0)
         :
         : "r1", "r2", "r3", "r4", "r5", "r6", "r8", "r9", "r10", "r11", "r12", "cc", "memory");
@@ -256,58 +256,9 @@ inline void flat_spans(LevelJob* job, uint32_t pixel) {
         "ldr r1, [r0, #12]\n\t"
         "ldr r2, [r1, #16]\n\t"
         "mov r8, r2\n\t"
-        "20:\n\t"  // the next span: r2 y, r3 x0, r4 x1
-        "ldr r1, [r0, #0]\n\t"
-        "ldmia r1!, {r2, r3, r4}\n\t"
-        "str r1, [r0, #0]\n\t"
-        "subs r5, r4, r3\n\t"
-        "adds r5, #1\n\t"
-        "ldr r6, [r0, #36]\n\t"
-        "adds r6, r6, r5\n\t"
-        "str r6, [r0, #36]\n\t"
-        "ldr r5, [r0, #24]\n\t"  // its row, its last pixel (r12) and its first (r5)
-        "muls r5, r2\n\t"
-        "ldr r6, [r0, #20]\n\t"
-        "adds r5, r5, r6\n\t"
-        "lsls r4, r4, #1\n\t"
-        "adds r4, r4, r5\n\t"
-        "mov r12, r4\n\t"
-        "lsls r6, r3, #1\n\t"
-        "adds r5, r5, r6\n\t"
-        "ldr r1, [r0, #8]\n\t"  // l1 in r4, l2 in r6, as level_spans
-        "ldr r4, [r1, #4]\n\t"
-        "muls r4, r3\n\t"
-        "ldr r6, [r1, #8]\n\t"
-        "muls r6, r2\n\t"
-        "adds r4, r4, r6\n\t"
-        "ldr r6, [r1, #0]\n\t"
-        "adds r4, r4, r6\n\t"
-        "ldr r6, [r1, #24]\n\t"
-        "lsrs r4, r6\n\t"
-        "ldr r7, [r1, #28]\n\t"
-        "muls r4, r7\n\t"
-        "lsrs r4, r4, #15\n\t"
-        "ldr r6, [r1, #16]\n\t"
-        "muls r6, r3\n\t"
-        "ldr r3, [r1, #20]\n\t"
-        "muls r3, r2\n\t"
-        "adds r6, r6, r3\n\t"
-        "ldr r3, [r1, #12]\n\t"
-        "adds r6, r6, r3\n\t"
-        "ldr r3, [r1, #24]\n\t"
-        "lsrs r6, r3\n\t"
-        "muls r6, r7\n\t"
-        "lsrs r6, r6, #15\n\t"
+        QR_SPAN_START
         "ldr r1, [r0, #12]\n\t"  // the depth's start in r1
-        "ldr r2, [r1, #4]\n\t"
-        "muls r2, r4\n\t"
-        "ldr r3, [r1, #8]\n\t"
-        "muls r3, r6\n\t"
-        "adds r2, r2, r3\n\t"
-        "ldr r3, [r1, #12]\n\t"
-        "asrs r2, r3\n\t"
-        "ldr r3, [r1, #0]\n\t"
-        "adds r1, r2, r3\n\t"
+        QR_PLANE_AT(r1, 0, 4, 8, 12)
         "ldr r4, [sp, #4]\n\t"  // r4 the colour offset, r5 the depth pointer
         "mov r2, r9\n\t"        // r2 the pixel
         "1:\n\t"
@@ -322,28 +273,20 @@ inline void flat_spans(LevelJob* job, uint32_t pixel) {
         "adds r5, #2\n\t"
         "cmp r5, r12\n\t"
         "bls 1b\n\t"
-        "ldr r0, [sp]\n\t"  // the spans left
-        "ldr r1, [r0, #4]\n\t"
-        "subs r1, #1\n\t"
-        "str r1, [r0, #4]\n\t"
-        "bne 20b\n\t"
-        "b 10f\n\t"
-        "5:\n\t"  // hidden
-        "ldr r6, [sp]\n\t"
-        "ldr r7, [r6, #32]\n\t"
-        "adds r7, #1\n\t"
-        "str r7, [r6, #32]\n\t"
-        "b 9b\n\t"
-        "10:\n\t"
-        "add sp, #8\n\t"
-        "pop {r6, r7}\n\t"  // the saved r7 and lr
-        "mov lr, r7\n\t"
-        "mov r7, r6\n\t"
-        ".syntax divided\n\t"  // GCC's mode for inline asm
+        QR_SPAN_NEXT
+        QR_SPAN_HIDDEN
+        QR_SPAN_LEAVE
         : "+l"(r0), "+l"(r1)
         :
         : "r2", "r3", "r4", "r5", "r6", "r8", "r9", "r10", "r11", "r12", "cc", "memory");
 }
+
+#undef QR_SPAN_START
+#undef QR_SPAN_NEXT
+#undef QR_SPAN_HIDDEN
+#undef QR_SPAN_LEAVE
+#undef QR_PLANE_AT
+#undef QR_STR
 
 }  // namespace raster
 }  // namespace qr
