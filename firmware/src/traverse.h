@@ -142,9 +142,10 @@ uint32_t run_spans(const SpanStart* __restrict sp, int count, const Bary& bary, 
         flat = store(rgb, 0, 0);
     }
 #if defined(QR_SPAN_ARMV6M)
-    // The per-vertex modes' colour on the Cortex-M0: every span, its start
-    // and its pixels, in span_armv6m.h.
-    if constexpr (WritesLevels<Frag>::value && N == 3 && sizeof(P) == sizeof(Plane)) {
+    // On the Cortex-M0 the per-vertex modes' colour and a flat program: every
+    // span, its start and its pixels, in span_armv6m.h.
+    constexpr bool kLevelAsm = WritesLevels<Frag>::value && N == 3 && !Frag::kPrecise;  // P is Plane
+    if constexpr (kLevelAsm || kFlat) {
         static_assert(kDepthStep == 14, "level_spans shifts the depth by 14");
         static_assert(sizeof(SpanStart) == 12 && offsetof(SpanStart, x1) == 8, "SpanStart as level_spans reads it");
         static_assert(offsetof(Bary, e2) == 0 && offsetof(Bary, ex2) == 4 && offsetof(Bary, ey2) == 8 &&
@@ -155,19 +156,16 @@ uint32_t run_spans(const SpanStart* __restrict sp, int count, const Bary& bary, 
                           offsetof(Plane, row_shift) == 12 && offsetof(Plane, gx) == 16,
                       "Plane as level_spans reads it");
         if (count <= 0) return 0;
-        LevelJob job{sp, count, &b, &dp, pl, reinterpret_cast<uint8_t*>(depth_base), 2 * width,
-                     static_cast<int32_t>(colour_from_depth), 0, fragments, kRgb565Tables.to5, kRgb565Tables.to6};
-        level_spans(&job);
-        fragments = job.fragments;
-        return job.hidden;
-    }
-    if constexpr (kFlat) {  // and a flat program's: the depth's starts and the pixels
-        if (count <= 0) return 0;
-        LevelJob job{sp, count, &b, &dp, nullptr, reinterpret_cast<uint8_t*>(depth_base), 2 * width,
-                     static_cast<int32_t>(colour_from_depth), 0, fragments, nullptr, nullptr};
-        uint16_t value;
-        __builtin_memcpy(&value, &flat, 2);
-        flat_spans(&job, value);
+        LevelJob job{sp, count, &b, &dp, kLevelAsm ? pl : nullptr, reinterpret_cast<uint8_t*>(depth_base), 2 * width,
+                     static_cast<int32_t>(colour_from_depth), 0, fragments, kLevelAsm ? kRgb565Tables.to5 : nullptr,
+                     kLevelAsm ? kRgb565Tables.to6 : nullptr};
+        if constexpr (kLevelAsm) {
+            level_spans(&job);
+        } else {
+            uint16_t value;
+            __builtin_memcpy(&value, &flat, 2);
+            flat_spans(&job, value);
+        }
         fragments = job.fragments;
         return job.hidden;
     }
