@@ -27,7 +27,7 @@ struct GouraudShader {
         const int32_t nl = n_dot_l_q14(in.normal, l);
         if (nl <= 0 && !u.material.specular_behind) return compose(u.material, nl, 0, out.rgb);
         const Vec3s v = normalize_q14(sub(u.eye_in_object, p));
-        phong_light(u.material, in.normal, l, v, true, out.rgb);
+        phong_light(u.material, in.normal, l, v, nl, true, out.rgb);
     }
 };
 

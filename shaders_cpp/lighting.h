@@ -46,10 +46,9 @@ inline void compose(const MaterialLevels& m, int32_t n_dot_l, uint32_t spec, int
 // N.L of unit N and L (Q14), Q14.
 inline int32_t n_dot_l_q14(Vec3s n, Vec3s l) { return (n.x * l.x + n.y * l.y + n.z * l.z + (1 << 13)) >> 14; }
 
-// Unit N, L, V (Q14) to the colour, Q16 levels: the per-vertex programs and
-// the fragment programs' fallback.
-inline void phong_light(const MaterialLevels& m, Vec3s n, Vec3s l, Vec3s v, bool specular, int32_t rgb[3]) {
-    const int32_t nl = n_dot_l_q14(n, l);
+// Unit N, L, V (Q14) and nl = n_dot_l_q14(N, L) to the colour, Q16 levels:
+// the per-vertex programs and the fragment programs' fallback.
+inline void phong_light(const MaterialLevels& m, Vec3s n, Vec3s l, Vec3s v, int32_t nl, bool specular, int32_t rgb[3]) {
     uint32_t spec = 0;
     if (specular && (nl > 0 || m.specular_behind)) {
         const int32_t k = 2 * nl;  // d = 2 (N.L) N - L - V
@@ -58,6 +57,9 @@ inline void phong_light(const MaterialLevels& m, Vec3s n, Vec3s l, Vec3s v, bool
         spec = pow_lookup_u(*m.pow, u);
     }
     compose(m, nl, spec, rgb);
+}
+inline void phong_light(const MaterialLevels& m, Vec3s n, Vec3s l, Vec3s v, bool specular, int32_t rgb[3]) {
+    phong_light(m, n, l, v, n_dot_l_q14(n, l), specular, rgb);
 }
 
 // The material in 8-bit levels, once a frame (64-bit is fine here).
