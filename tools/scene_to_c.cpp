@@ -70,6 +70,16 @@ Options parse(int argc, char** argv) {
             if (i + 1 >= argc) throw Failure(a + ": missing value (" + kUsage + ")");
             return argv[++i];
         };
+        // The option's value as a whole number in lo..hi.
+        auto whole = [&](long lo, long hi) {
+            const std::string v = value();
+            char* end = nullptr;
+            const long n = std::strtol(v.c_str(), &end, 10);
+            if (v.empty() || *end || n < lo || n > hi)
+                throw Failure(a + ": expected a whole number in " + std::to_string(lo) + ".." + std::to_string(hi) +
+                              ", got '" + v + "'");
+            return n;
+        };
         if (a == "-o" || a == "--out") {
             o.out_cpp = value();
         } else if (a == "--size") {
@@ -81,18 +91,9 @@ Options parse(int argc, char** argv) {
                 throw Failure("--size: expected WxH within 1x1 .. 2048x2048, got '" + v + "'");
             o.width = static_cast<int>(w), o.height = static_cast<int>(h);
         } else if (a == "--cache-slots") {
-            const std::string v = value();
-            char* end = nullptr;
-            o.cache_slots = std::strtol(v.c_str(), &end, 10);
-            if (v.empty() || *end || o.cache_slots < 1 || o.cache_slots > 65535)
-                throw Failure("--cache-slots: expected a whole number in 1..65535, got '" + v + "'");
+            o.cache_slots = whole(1, 65535);
         } else if (a == "--cluster-triangles") {
-            const std::string v = value();
-            char* end = nullptr;
-            const long n = std::strtol(v.c_str(), &end, 10);
-            if (v.empty() || *end || n < 1 || n > 4096)
-                throw Failure("--cluster-triangles: expected a whole number in 1..4096, got '" + v + "'");
-            o.cluster_triangles = static_cast<int>(n);
+            o.cluster_triangles = static_cast<int>(whole(1, 4096));
         } else if (a == "--pose") {
             const std::string v = value();
             double x, y, z;
