@@ -94,7 +94,8 @@ int main(int argc, char** argv) {
             return 2;
         }
     try {
-        const auto c = convert_scene(load_gltf_scene(scene));
+        const Scene loaded = load_gltf_scene(scene);
+        const auto c = convert_scene(loaded);
         const qr::FixedScene& f = c->fixed;
         unsigned clusters = 0;
         for (uint8_t k = 0; k < f.mesh_count; ++k) clusters += f.meshes[k].cluster_count;
@@ -131,7 +132,7 @@ int main(int argc, char** argv) {
             const uint32_t colour = uint32_t(b.colour_strips) * p.w * r * p.pixel, depth = uint32_t(p.w) * r * kDepth;
             // A board whose scene has clusters of another size: its own conversion.
             const auto own = b.cluster_triangles == QR_CLUSTER_TRIANGLES ? nullptr
-                                                                         : convert_scene(load_gltf_scene(scene), b.cluster_triangles);
+                                                                         : convert_scene(loaded, b.cluster_triangles);
             const uint32_t work = board_workspace(own ? own->fixed : f, b);
             char records[96];
             if (b.slots) std::snprintf(records, sizeof records, "cache of %d", b.slots);
