@@ -73,11 +73,13 @@ TEST_P(Strips, EqualTheWholeFrameBitForBit) {
         ASSERT_GT(whole.shaded, 10000u);
         // A cache of 64 records: strips re-project what it evicts.
         const uint32_t small = qr::workspace_cache_bytes(c->fixed, 64, sh);
+        // And every triangle's rows: later strips skip what an earlier one found outside them.
+        const uint32_t rows = qr::workspace_strip_bytes(c->fixed, sh);
         for (int strip : {1, 7, 8, 16, 100}) {
             for (bool reverse : {false, true}) {
-                for (uint32_t bytes : {all, small}) {
+                for (uint32_t bytes : {all, small, rows}) {
                     SCOPED_TRACE("pose " + std::to_string(p) + " strip " + std::to_string(strip) + (reverse ? " reversed" : "") +
-                                 (bytes == all ? " full records" : " 64-record cache"));
+                                 (bytes == all ? " full records" : bytes == small ? " 64-record cache" : " triangle rows"));
                     const Frame f = render_frame(*c, sh, size, strip, reverse, bytes);
                     EXPECT_EQ(f.shaded, whole.shaded);
                     EXPECT_TRUE(f.color == whole.color);
@@ -111,6 +113,29 @@ TEST(Strips, ClustersKeepEachStripToTheTrianglesNearIt) {
     EXPECT_LE(2 * strips.visited, 11 * whole.visited) << "whole " << whole.visited << " strips " << strips.visited;
     EXPECT_LE(10 * strips.rasterized, 17 * whole.rasterized)
         << "whole " << whole.rasterized << " strips " << strips.rasterized;
+}
+
+TEST(Strips, TriangleRowsKeepEachStripToItsOwnTriangles) {
+    // With each triangle's rows kept (workspace_strip_bytes), a strip skips
+    // the triangles an earlier strip found outside it, and the face test of
+    // those facing away: 30 strips of 8 rows culled or set up 10,342 (10,350
+    // in reverse order) against 17,614 without the rows (the test above);
+    // the same 2,453 set up, the same frame.
+    auto c = convert_scene(load_gltf_scene(qr::test::default_scene_path()));
+    const qr::Shading sh = qr::Shading::gouraud;
+    const Frame whole = render_frame(*c, sh, 240, 240, false, qr::workspace_strip_bytes(c->fixed, sh));
+    const Frame without = render_frame(*c, sh, 240, 8, false, qr::workspace_bytes(c->fixed, sh));
+    ASSERT_GT(whole.shaded, 10000u);
+    for (bool reverse : {false, true}) {
+        SCOPED_TRACE(reverse ? "reversed" : "top down");
+        const Frame strips = render_frame(*c, sh, 240, 8, reverse, qr::workspace_strip_bytes(c->fixed, sh));
+        EXPECT_TRUE(strips.color == whole.color && strips.depth == whole.depth);
+        EXPECT_EQ(strips.rasterized, without.rasterized);
+        EXPECT_LE(100 * strips.visited, 62 * without.visited) << "without " << without.visited << " with " << strips.visited;
+    }
+    // One byte short: no rows kept, the strips look at what they did without them.
+    const Frame short_one = render_frame(*c, sh, 240, 8, false, qr::workspace_strip_bytes(c->fixed, sh) - 1);
+    EXPECT_EQ(short_one.visited, without.visited);
 }
 
 // The micro:bit's scene has clusters of QR_DEFAULT_MICROBIT_CLUSTER_TRIANGLES

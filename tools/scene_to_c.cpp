@@ -16,6 +16,8 @@
 //   kPoseNames             the --pose texts
 //   kWidth, kHeight        the render size (default 240x240)
 //   kVertexCount, kTriangleCount
+//   kWorkspaceBytes, kStripWorkspaceBytes   a record per vertex in the mode
+//                          that needs most; and each triangle's rows, for strips
 //   kCacheSlots, kCacheWorkspaceBytes   with --cache-slots N (1..65535): the
 //                          frame state and a direct-mapped cache of N vertex
 //                          records in the mode that needs most (the static
@@ -193,6 +195,9 @@ std::string header(const Options& o, const ConvertedScene& c) {
       << "// The frame state and vertex records for every vertex in the mode that needs most (qr::workspace_bytes_all_modes\n"
       << "// on the host: a 32-bit target, whose frame state holds 4-byte pointers, needs at most this)\n"
       << "constexpr uint32_t kWorkspaceBytes = " << static_cast<long long>(qr::workspace_bytes_all_modes(c.fixed)) << ";\n"
+      << "// The same and each triangle's rows, for strips (qr::workspace_strip_bytes_all_modes)\n"
+      << "constexpr uint32_t kStripWorkspaceBytes = " << static_cast<long long>(qr::workspace_strip_bytes_all_modes(c.fixed))
+      << ";\n"
       << cache_sizes(o, c)
       << "constexpr int kPoseCount = " << static_cast<long long>(o.poses.size()) << ";\n"
       << "extern const qr::FixedScene kScene;\n"

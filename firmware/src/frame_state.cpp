@@ -124,6 +124,11 @@ bool start_frame(const FixedScene& scene, const SceneGraph& graph, Shading shadi
     // Nothing projected yet: clear every record's state byte.
     const RecordArea a = record_area(scene, shading, work);
     for (uint32_t k = 0; k < a.capacity; ++k) reinterpret_cast<vertex::Record*>(a.memory + k * a.stride)->rw_shift_state = 0;
+    // No triangle looked at yet (strips only: a whole frame has no later strip to tell).
+    fs.triangle_rows = cluster_rows && a.triangle_rows;
+    if (fs.triangle_rows)
+        for (uint32_t k = 0; k < scene.triangle_count; ++k)
+            a.triangle_rows[2 * k] = kRowsUnknown[0], a.triangle_rows[2 * k + 1] = kRowsUnknown[1];
     fs.magic = kFrameReady;
     QR_PROFILE(kStageFrame);
     return true;

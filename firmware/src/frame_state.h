@@ -58,13 +58,14 @@ struct FrameState {
     uint32_t magic;  // kFrameReady once begin_frame has filled it
     Shading shading;
     uint8_t objects;        // the scene's mesh_count
+    bool triangle_rows;     // the workspace holds the triangles' rows (RecordArea), begun unknown
     uint16_t row_entries;   // entries of rows(): every object's clusters (1 for an object without)
     int16_t width, height;  // of the frame
     // Followed by ObjectState object(k) for each object, then int16_t
     // rows[2 * row_entries]: the first and last pixel row each cluster's
     // bounding sphere can reach (first > last: none), in [0, height];
     // kFacingAway set in the first when every face of the cluster looks
-    // away from the eye.
+    // away from the eye; kRowsKept below.
     ObjectState& object(int k) {
         return reinterpret_cast<ObjectState*>(reinterpret_cast<uint8_t*>(this) + header_bytes())[k];
     }
@@ -74,7 +75,14 @@ struct FrameState {
     static constexpr uint32_t header_bytes() { return (sizeof(FrameState) + 7u) & ~7u; }
     static constexpr uint32_t objects_bytes(uint32_t n) { return (n * static_cast<uint32_t>(sizeof(ObjectState)) + 7u) & ~7u; }
 };
-constexpr int16_t kFacingAway = 0x4000, kRowMask = 0x3FFF;
+// kRowsKept, set in the first once a strip has looked at every triangle of
+// the cluster and kept their rows (RecordArea::triangle_rows).
+constexpr int16_t kFacingAway = 0x4000, kRowsKept = 0x2000, kRowMask = 0x1FFF;
+static_assert(kMaxTargetSize <= kRowMask, "a row fits below the flags");
+// A triangle's rows (RecordArea::triangle_rows) before a strip has looked at
+// it, and once one found that no strip draws it: a strip of rows [lo, hi)
+// skips a triangle with last < lo or first >= hi.
+constexpr int16_t kRowsUnknown[2] = {INT16_MIN, INT16_MAX}, kRowsNone[2] = {INT16_MAX, INT16_MIN};
 constexpr uint32_t kFrameReady = 0x51524652u;  // "QRFR"
 
 // Bytes of the frame state for `objects` objects and `entries` cluster row

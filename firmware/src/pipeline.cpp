@@ -51,6 +51,9 @@ struct FrameJob {
     // Kept only for a strip (a whole frame has no later strips to tell).
     int32_t y_lo = INT32_MAX, y_hi = INT32_MIN;
     bool y_bounds = true, track_rows = false;
+    // The rows of the triangle being drawn (RecordArea::triangle_rows), or
+    // null: what this strip finds of it, for the later strips.
+    int16_t* rows_of = nullptr;
     // The cache slot of record id: id mod capacity, a mask for a power of two
     // (ARMv6-M has no divider: a modulo there is a call of libgcc's __udivsi3).
     uint32_t mask = (capacity & (capacity - 1)) == 0 ? capacity - 1 : 0;
@@ -104,7 +107,10 @@ struct FrameJob {
         }
         QR_PROFILE(kStageSetup);
         const uint8_t oc0 = v[0]->r.outcode, oc1 = v[1]->r.outcode, oc2 = v[2]->r.outcode;
-        if (oc0 & oc1 & oc2) return;  // all outside one plane
+        if (oc0 & oc1 & oc2) {  // all outside one plane
+            if (rows_of) rows_of[0] = kRowsNone[0], rows_of[1] = kRowsNone[1];
+            return;
+        }
         if (oc0 | oc1 | oc2) {
             y_bounds = false;
             clip(idx, v);
@@ -118,8 +124,11 @@ struct FrameJob {
             y_hi = hi > y_hi ? hi : y_hi;
             // A strip the triangle's rows of pixel centres miss: what setup
             // would find (an empty box), before any of its work.
-            if (((hi - vertex::kHalf) >> kSubpixelBits) < rows_lo ||
-                ((lo - vertex::kHalf + vertex::kOne - 1) >> kSubpixelBits) >= rows_hi) {
+            const int32_t first = (lo - vertex::kHalf + vertex::kOne - 1) >> kSubpixelBits;
+            const int32_t last = (hi - vertex::kHalf) >> kSubpixelBits;
+            static_assert(kMaxTargetSize + kGuardBand < INT16_MAX, "an unclipped triangle's rows fit int16");
+            if (rows_of) rows_of[0] = static_cast<int16_t>(first), rows_of[1] = static_cast<int16_t>(last);
+            if (last < rows_lo || first >= rows_hi) {
                 ++st.culled;
                 return;
             }
@@ -156,6 +165,35 @@ struct FrameJob {
         t.clipped = false;
         t.face = face;
         draw(s, c, t);
+    }
+
+    // The triangles [first, first + count) of the mesh: those facing away
+    // skipped by the object-space test, the rest drawn. With kRows, each
+    // triangle's rows (rows + 2 i) found by an earlier strip skip it here
+    // before any of that, and what this strip finds is kept there.
+    template <bool kFaces, bool kRows>
+    void triangles(const FaceTest& faces, uint32_t first, uint32_t count, int16_t* rows) {
+        uint32_t skipped = 0;
+        for (uint32_t i = first; i < first + count; ++i) {
+            if constexpr (kRows) {
+                int16_t* const r = rows + 2 * i;
+                if (r[1] < rows_lo || r[0] >= rows_hi) {
+                    ++skipped;
+                    continue;
+                }
+                rows_of = r;
+            }
+            if constexpr (kFaces) {
+                if (faces.back(mesh.faces[i])) {
+                    if constexpr (kRows) rows_of[0] = kRowsNone[0], rows_of[1] = kRowsNone[1];
+                    ++st.culled;
+                    continue;
+                }
+            }
+            triangle(mesh.indices + 3 * i, kFaces ? mesh.faces + i : nullptr);
+        }
+        st.skipped += skipped;
+        (void)rows;
     }
 
     // The copy of a cache entry is lit; so is the entry, if it still holds the vertex.
@@ -311,12 +349,16 @@ template <class Shader>
 void render_with(const FixedScene& scene, FrameState& fs, Target& t, Workspace& w, RenderStats& st) {
     const RecordArea a = record_area(scene, fs.shading, w);
     const int lo = t.row0, hi = t.row0 + target_rows(t);
+    const bool track_rows = lo > 0 || hi < t.height;
     st.triangles = scene.triangle_count;
+    uint32_t triangles_before = 0;  // the earlier objects' triangles, for triangle_rows
     for (uint8_t m = 0; m < scene.mesh_count; ++m) {
         const FixedMesh& mesh = scene.meshes[m];
         ObjectState& os = fs.object(m);
         FrameJob<Shader> f{mesh, os.view, os.u, t, st, a.memory, a.capacity, a.cache, lo, hi};
-        f.track_rows = lo > 0 || hi < t.height;
+        f.track_rows = track_rows;
+        int16_t* const tri_rows = fs.triangle_rows && track_rows ? a.triangle_rows + 2 * triangles_before : nullptr;
+        triangles_before += mesh.triangle_count;
         int16_t* rows = fs.rows() + 2 * os.first_row_entry;
         for (uint16_t k = 0; k < os.clusters; ++k) {
             const uint32_t first = mesh.clusters ? mesh.clusters[k].first : 0;
@@ -331,21 +373,21 @@ void render_with(const FixedScene& scene, FrameState& fs, Target& t, Workspace& 
                 continue;
             }
             f.y_lo = INT32_MAX, f.y_hi = INT32_MIN, f.y_bounds = true;
-            if (mesh.faces) {
-                for (uint32_t i = first; i < first + count; ++i) {
-                    if (os.faces.back(mesh.faces[i])) {
-                        ++st.culled;
-                        continue;
-                    }
-                    f.triangle(mesh.indices + 3 * i, mesh.faces + i);
-                }
+            if (tri_rows) {
+                if (mesh.faces) f.template triangles<true, true>(os.faces, first, count, tri_rows);
+                else f.template triangles<false, true>(os.faces, first, count, tri_rows);
             } else {
-                for (uint32_t i = first; i < first + count; ++i) f.triangle(mesh.indices + 3 * i, nullptr);
+                if (mesh.faces) f.template triangles<true, false>(os.faces, first, count, nullptr);
+                else f.template triangles<false, false>(os.faces, first, count, nullptr);
             }
             // Now the cluster's projected vertices bound its rows better than
             // its sphere: the next strips of the frame test against those (any
             // strip order: the rows only narrow to what the triangles can cover).
-            if (f.track_rows && f.y_bounds) tighten_rows(rows + 2 * k, f.y_lo, f.y_hi);
+            // With the triangles' rows, only the first strip to look at the
+            // cluster sees all its triangles (the later ones skip some): it
+            // alone narrows the cluster's rows.
+            if (f.track_rows && f.y_bounds && !(rows[2 * k] & kRowsKept)) tighten_rows(rows + 2 * k, f.y_lo, f.y_hi);
+            if (tri_rows) rows[2 * k] = static_cast<int16_t>(rows[2 * k] | kRowsKept);
         }
     }
 }

@@ -24,7 +24,11 @@ RecordArea record_area(const FixedScene& scene, Shading shading, const Workspace
     a.memory = static_cast<uint8_t*>(work.memory) + head;
     a.cache = area / record_bytes(shading, false) < scene.vertex_count;
     a.stride = record_bytes(shading, a.cache);
-    a.capacity = area / a.stride;
+    a.capacity = a.cache ? area / a.stride : scene.vertex_count;
+    const uint32_t records = a.capacity * a.stride;
+    a.triangle_rows = !a.cache && area - records >= triangle_rows_bytes(scene.triangle_count)
+                          ? reinterpret_cast<int16_t*>(a.memory + records)
+                          : nullptr;
     return a;
 }
 
@@ -36,14 +40,23 @@ uint32_t workspace_cache_bytes(const FixedScene& scene, uint16_t slots, Shading 
     return frame_state_bytes(scene) + static_cast<uint32_t>(slots) * record_bytes(shading, true);
 }
 
-uint32_t workspace_bytes_all_modes(const FixedScene& scene) {
+uint32_t workspace_strip_bytes(const FixedScene& scene, Shading shading) {
+    return workspace_bytes(scene, shading) + triangle_rows_bytes(scene.triangle_count);
+}
+
+namespace {
+uint32_t most_of_modes(const FixedScene& scene, uint32_t (*bytes)(const FixedScene&, Shading)) {
     const Shading modes[3] = {Shading::diffuse, Shading::gouraud, Shading::phong};
     uint32_t m = 0;
     for (Shading s : modes) {
-        const uint32_t b = workspace_bytes(scene, s);
+        const uint32_t b = bytes(scene, s);
         m = b > m ? b : m;
     }
     return m;
 }
+}  // namespace
+
+uint32_t workspace_bytes_all_modes(const FixedScene& scene) { return most_of_modes(scene, workspace_bytes); }
+uint32_t workspace_strip_bytes_all_modes(const FixedScene& scene) { return most_of_modes(scene, workspace_strip_bytes); }
 
 }  // namespace qr

@@ -34,11 +34,16 @@ uint32_t record_bytes(Shading s, bool cache);
 // Where a frame's vertex records sit in the workspace: after the frame state
 // (frame_state.h), a slot per vertex, or a direct-mapped cache of `capacity`
 // tagged slots when fewer fit. begin_frame clears them, render_rows uses them.
+// With room for a record per vertex and the triangles' rows as well
+// (workspace_strip_bytes), triangle_rows points at those: two int16 per
+// triangle, numbered over all objects.
 struct RecordArea {
     uint8_t* memory;
     bool cache;
     uint32_t stride, capacity;
+    int16_t* triangle_rows;
 };
+constexpr uint32_t triangle_rows_bytes(uint32_t triangles) { return (4u * triangles + 7u) & ~7u; }
 RecordArea record_area(const FixedScene& scene, Shading shading, const Workspace& work);
 
 }  // namespace qr

@@ -26,16 +26,20 @@ static_assert(sizeof(qr::pixel_t) == 2, "the mps2 firmware writes RGB565 dumps")
 // modes need), so each vertex is transformed exactly once per frame.
 qr::pixel_t g_color[kW * kH];
 qr::depth_t g_depth[kW * kH];
-constexpr uint32_t kWorkBytes = qr_scene::kWorkspaceBytes;
-alignas(8) uint32_t g_work[kWorkBytes / 4];
 #ifdef QR_STRIP_ROWS
-constexpr int kStripRows = QR_STRIP_ROWS;
-qr::pixel_t g_strip_color[kW * kStripRows];
-qr::depth_t g_strip_depth[kW * kStripRows];
 #ifndef QR_STRIP_CACHE_SLOTS
 #define QR_STRIP_CACHE_SLOTS 0
 #endif
+constexpr int kStripRows = QR_STRIP_ROWS;
+qr::pixel_t g_strip_color[kW * kStripRows];
+qr::depth_t g_strip_depth[kW * kStripRows];
+// A record per vertex and each triangle's rows (the strips after the first
+// skip the triangles a strip found outside them), or the cache's records.
+constexpr uint32_t kWorkBytes = QR_STRIP_CACHE_SLOTS ? qr_scene::kWorkspaceBytes : qr_scene::kStripWorkspaceBytes;
+#else
+constexpr uint32_t kWorkBytes = qr_scene::kWorkspaceBytes;
 #endif
+alignas(8) uint32_t g_work[kWorkBytes / 4];
 
 const char* const kModeNames[] = {"diffuse", "gouraud", "phong"};
 const qr::Shading kModes[] = {qr::Shading::diffuse, qr::Shading::gouraud, qr::Shading::phong};
@@ -89,7 +93,12 @@ int main() {
     const QrCalibration cal = qr_calibrate();
     // The generator's workspace size (computed on the host, whose frame state
     // holds 8-byte pointers) must cover what this build's core needs.
+#if defined(QR_STRIP_ROWS)
+    const uint32_t need = QR_STRIP_CACHE_SLOTS ? qr::workspace_bytes_all_modes(qr_scene::kScene)
+                                               : qr::workspace_strip_bytes_all_modes(qr_scene::kScene);
+#else
     const uint32_t need = qr::workspace_bytes_all_modes(qr_scene::kScene);
+#endif
     int failures = need <= kWorkBytes ? 0 : 1;
     {
         Report report;

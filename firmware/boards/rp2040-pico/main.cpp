@@ -62,7 +62,10 @@ qr::pixel_t g_strip_color[2][kW * kStripRows];
 qr::depth_t g_strip_depth[kW * kStripRows];
 qr::pixel_t g_prev[kPartial ? kW * kH : 1];  // what the panel shows once the queue is sent
 bool g_prev_valid = false;
-constexpr uint32_t kWorkBytes = qr_scene::kWorkspaceBytes;
+// With full updates also each triangle's rows (the strips after the first
+// skip what a strip found outside them); the partial builds' previous frame
+// leaves no room for them (docs/firmware.md's RAM table).
+constexpr uint32_t kWorkBytes = kPartial ? qr_scene::kWorkspaceBytes : qr_scene::kStripWorkspaceBytes;
 alignas(8) uint32_t g_work[kWorkBytes / 4];
 uint8_t g_scratch[32];  // the DCS driver's big-endian buffer (commands only: pixels go by DMA)
 pico::Spi1Transport g_spi;
@@ -319,7 +322,8 @@ int main() {
     irq_init();
 
     Text t;
-    const uint32_t need = qr::workspace_bytes_all_modes(qr_scene::kScene);
+    const uint32_t need =
+        kPartial ? qr::workspace_bytes_all_modes(qr_scene::kScene) : qr::workspace_strip_bytes_all_modes(qr_scene::kScene);
     int failures = need <= kWorkBytes ? 0 : 1;
     qr::display::DcsPanel panel(g_spi, qr::display::kSt7789_240x240, g_scratch, sizeof g_scratch);
     static_assert(kW == 240 && kH == 240, "the Pico-LCD-1.3 is 240x240");
