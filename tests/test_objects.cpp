@@ -110,8 +110,10 @@ TEST_P(Objects, StripsEqualTheWholeFrameBitForBit) {
     std::vector<qr::pixel_t> whole_c, strip_c;
     std::vector<qr::depth_t> whole_d, strip_d;
     frame(size, qr::workspace_bytes(c->fixed, sh), whole_c, whole_d);
+    // And with the triangles' rows and kept triangles (the floor's precise planes among them).
     for (int strip : {1, 8, 30})
-        for (uint32_t bytes : {qr::workspace_bytes(c->fixed, sh), qr::workspace_cache_bytes(c->fixed, 64, sh)}) {
+        for (uint32_t bytes : {qr::workspace_bytes(c->fixed, sh), qr::workspace_cache_bytes(c->fixed, 64, sh),
+                               qr::workspace_strip_bytes(c->fixed, sh)}) {
             SCOPED_TRACE("strip " + std::to_string(strip) + " bytes " + std::to_string(bytes));
             frame(strip, bytes, strip_c, strip_d);
             EXPECT_TRUE(strip_c == whole_c);

@@ -72,7 +72,7 @@ TEST(SceneToC, HoldsWhatTheConversionGives) {
     EXPECT_EQ(a.frame_count, b.frame_count);
     EXPECT_EQ(qr_scene::kWorkspaceBytes, qr::workspace_bytes_all_modes(b));
     EXPECT_EQ(qr_scene::kStripWorkspaceBytes, qr::workspace_strip_bytes_all_modes(b));
-    EXPECT_EQ(qr_scene::kStripWorkspaceBytes - qr_scene::kWorkspaceBytes, (4 * b.triangle_count + 7) / 8 * 8);
+    EXPECT_GE(qr_scene::kStripWorkspaceBytes - qr_scene::kWorkspaceBytes, 4 * b.triangle_count);
 }
 
 TEST(SceneToC, RendersTheSameFramesWithTheSameWork) {

@@ -25,6 +25,7 @@ struct Frame {
     uint32_t visited = 0;     // triangles each render_rows call looked at (set up or culled), summed
     uint32_t rasterized = 0;  // triangles set up, summed over the strips
     uint32_t shaded = 0;
+    uint32_t kept = 0;  // of the rasterized, drawn from an earlier strip's setup
 };
 
 // The whole frame, or strips of `strip` rows in the order given by `reverse`,
@@ -51,6 +52,7 @@ Frame render_frame(const ConvertedScene& c, qr::Shading sh, int size, int strip,
         f.visited += st.rasterized + st.culled;
         f.rasterized += st.rasterized;
         f.shaded += st.shaded;
+        f.kept += st.kept;
         std::copy(color.begin(), color.end(), f.color.begin() + size_t(row0) * size);
         std::copy(depth.begin(), depth.end(), f.depth.begin() + size_t(row0) * size);
     }
@@ -115,27 +117,33 @@ TEST(Strips, ClustersKeepEachStripToTheTrianglesNearIt) {
         << "whole " << whole.rasterized << " strips " << strips.rasterized;
 }
 
-TEST(Strips, TriangleRowsKeepEachStripToItsOwnTriangles) {
+TEST(Strips, TriangleRowsAndKeptTrianglesCutTheWorkNotTheFrame) {
     // With each triangle's rows kept (workspace_strip_bytes), a strip skips
     // the triangles an earlier strip found outside it, and the face test of
     // those facing away: 30 strips of 8 rows culled or set up 10,342 (10,350
-    // in reverse order) against 17,614 without the rows (the test above);
-    // the same 2,453 set up, the same frame.
+    // in reverse order) against 17,614 without the rows (the test above).
+    // They rasterize the same 2,453, and top down 823 of those come from the
+    // setup a strip above kept (QR_KEPT_TRIANGLES 64); in reverse order
+    // nothing kept is for the next strip.
     auto c = convert_scene(load_gltf_scene(qr::test::default_scene_path()));
     const qr::Shading sh = qr::Shading::gouraud;
     const Frame whole = render_frame(*c, sh, 240, 240, false, qr::workspace_strip_bytes(c->fixed, sh));
     const Frame without = render_frame(*c, sh, 240, 8, false, qr::workspace_bytes(c->fixed, sh));
     ASSERT_GT(whole.shaded, 10000u);
+    EXPECT_EQ(whole.kept, 0u);
+    EXPECT_EQ(without.kept, 0u);
     for (bool reverse : {false, true}) {
         SCOPED_TRACE(reverse ? "reversed" : "top down");
         const Frame strips = render_frame(*c, sh, 240, 8, reverse, qr::workspace_strip_bytes(c->fixed, sh));
         EXPECT_TRUE(strips.color == whole.color && strips.depth == whole.depth);
         EXPECT_EQ(strips.rasterized, without.rasterized);
         EXPECT_LE(100 * strips.visited, 62 * without.visited) << "without " << without.visited << " with " << strips.visited;
+        if (!reverse) EXPECT_GE(strips.kept, 800u) << "of " << strips.rasterized - whole.rasterized << " set up again";
     }
-    // One byte short: no rows kept, the strips look at what they did without them.
+    // One byte short: neither, the strips do what they did without them.
     const Frame short_one = render_frame(*c, sh, 240, 8, false, qr::workspace_strip_bytes(c->fixed, sh) - 1);
     EXPECT_EQ(short_one.visited, without.visited);
+    EXPECT_EQ(short_one.kept, 0u);
 }
 
 // The micro:bit's scene has clusters of QR_DEFAULT_MICROBIT_CLUSTER_TRIANGLES

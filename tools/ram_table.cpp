@@ -65,13 +65,15 @@ struct Board {
     int colour_strips;
     int slots;
     int cluster_triangles;  // scene_to_c --cluster-triangles of its scene
+    bool strip_extras;      // the triangles' rows and kept triangles (workspace_strip_bytes)
 };
 
 uint32_t board_workspace(const qr::FixedScene& f, const Board& b) {
     uint32_t most = 0;
     for (qr::Shading m : kModes)
-        most = std::max(most, b.slots ? qr::workspace_cache_bytes(f, static_cast<uint16_t>(b.slots), m)
-                                      : qr::workspace_bytes(f, m));
+        most = std::max(most, b.slots          ? qr::workspace_cache_bytes(f, static_cast<uint16_t>(b.slots), m)
+                              : b.strip_extras ? qr::workspace_strip_bytes(f, m)
+                                               : qr::workspace_bytes(f, m));
     return most;
 }
 
@@ -118,11 +120,12 @@ int main(int argc, char** argv) {
 
         // The boards as their presets build them.
         const Board boards[] = {
-            {"mps2-an385 (qraster_mps2)", &kPanels[1], 0, 1, 0, QR_CLUSTER_TRIANGLES},
+            {"mps2-an385 (qraster_mps2)", &kPanels[1], 0, 1, 0, QR_CLUSTER_TRIANGLES, false},
             {"microbit", &kPanels[1], QR_DEFAULT_STRIP_ROWS, 1, QR_DEFAULT_MICROBIT_CACHE_SLOTS,
-             QR_DEFAULT_MICROBIT_CLUSTER_TRIANGLES},
-            {"lm3s6965evb", &kPanels[0], QR_DEFAULT_OLED_STRIP_ROWS, 2, QR_DEFAULT_OLED_CACHE_SLOTS, QR_CLUSTER_TRIANGLES},
-            {"rp2040-pico", &kPanels[1], QR_DEFAULT_PICO_STRIP_ROWS, 2, 0, QR_CLUSTER_TRIANGLES},
+             QR_DEFAULT_MICROBIT_CLUSTER_TRIANGLES, false},
+            {"lm3s6965evb", &kPanels[0], QR_DEFAULT_OLED_STRIP_ROWS, 2, QR_DEFAULT_OLED_CACHE_SLOTS, QR_CLUSTER_TRIANGLES,
+             false},
+            {"rp2040-pico (full updates)", &kPanels[1], QR_DEFAULT_PICO_STRIP_ROWS, 2, 0, QR_CLUSTER_TRIANGLES, true},
         };
         std::printf("\nWhat each board's firmware allocates (its preset's defaults; the workspace for the mode that needs most)\n\n");
         std::printf("| board | frame | rows | colour | depth | workspace | records | total |\n|---|---|---:|---:|---:|---:|---|---:|\n");
@@ -136,7 +139,8 @@ int main(int argc, char** argv) {
             const uint32_t work = board_workspace(own ? own->fixed : f, b);
             char records[96];
             if (b.slots) std::snprintf(records, sizeof records, "cache of %d", b.slots);
-            else std::snprintf(records, sizeof records, "one per vertex (%u)", f.vertex_count);
+            else std::snprintf(records, sizeof records, "one per vertex (%u)%s", f.vertex_count,
+                               b.strip_extras ? ", triangle rows, kept triangles" : "");
             if (own) {
                 const size_t n = std::strlen(records);
                 std::snprintf(records + n, sizeof records - n, ", clusters of %d", b.cluster_triangles);

@@ -3,6 +3,7 @@
 #include "frame_state.h"
 
 #include "shaders_cpp/lighting.h"
+#include "kept.h"
 #include "workspace.h"
 
 namespace qr {
@@ -126,9 +127,13 @@ bool start_frame(const FixedScene& scene, const SceneGraph& graph, Shading shadi
     for (uint32_t k = 0; k < a.capacity; ++k) reinterpret_cast<vertex::Record*>(a.memory + k * a.stride)->rw_shift_state = 0;
     // No triangle looked at yet (strips only: a whole frame has no later strip to tell).
     fs.triangle_rows = cluster_rows && a.triangle_rows;
-    if (fs.triangle_rows)
+    if (fs.triangle_rows) {
         for (uint32_t k = 0; k < scene.triangle_count; ++k)
-            a.triangle_rows[2 * k] = kRowsUnknown[0], a.triangle_rows[2 * k + 1] = kRowsUnknown[1];
+            a.triangle_rows[2 * k] = kRowsUnknown[0], a.triangle_rows[2 * k + 1] = kRowsUnknown[1], a.kept_of[k] = 0;
+        const uint32_t stride = kept_stride(shading);  // nothing kept (kept.h: a tag of 0)
+        for (uint32_t k = 0; k < kKeptSlots; ++k) *reinterpret_cast<uint32_t*>(a.kept + k * stride) = 0;
+        fs.kept_next = 0;
+    }
     fs.magic = kFrameReady;
     QR_PROFILE(kStageFrame);
     return true;

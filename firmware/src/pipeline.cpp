@@ -6,6 +6,7 @@
 #include "qraster/pipeline.h"
 
 #include "frame_state.h"
+#include "kept.h"
 #include "qraster/clip.h"
 #include "setup.h"
 #include "shaders_cpp/diffuse.h"
@@ -54,6 +55,15 @@ struct FrameJob {
     // The rows of the triangle being drawn (RecordArea::triangle_rows), or
     // null: what this strip finds of it, for the later strips.
     int16_t* rows_of = nullptr;
+    bool rows_known = false;  // rows_of holds them (not kRowsUnknown)
+    // The triangles kept between strips (kept.h), or null: the ring of
+    // entries, each triangle's entry, the ring's next. keep_tag: the tag of
+    // the triangle being drawn if it may be kept, else 0.
+    Kept<Shader>* kept = nullptr;
+    uint8_t* kept_of = nullptr;
+    uint32_t* kept_next = nullptr;
+    uint32_t keep_tag = 0;
+    uint32_t triangles_before = 0;  // the earlier objects' triangles (triangle numbers over all objects)
     // The cache slot of record id: id mod capacity, a mask for a power of two
     // (ARMv6-M has no divider: a modulo there is a call of libgcc's __udivsi3).
     uint32_t mask = (capacity & (capacity - 1)) == 0 ? capacity - 1 : 0;
@@ -116,7 +126,11 @@ struct FrameJob {
             clip(idx, v);
             return;
         }
-        if (track_rows) {
+        Kept<Shader>* keep = nullptr;
+        if (track_rows && rows_known) {
+            // An earlier strip found its rows (and these reach this strip).
+            if (keep_tag && rows_of[1] >= rows_hi) keep = take_kept();
+        } else if (track_rows) {
             const int32_t y0 = v[0]->r.y, y1 = v[1]->r.y, y2 = v[2]->r.y;
             const int32_t lo = y0 < y1 ? (y0 < y2 ? y0 : y2) : (y1 < y2 ? y1 : y2);
             const int32_t hi = y0 > y1 ? (y0 > y2 ? y0 : y2) : (y1 > y2 ? y1 : y2);
@@ -132,14 +146,20 @@ struct FrameJob {
                 ++st.culled;
                 return;
             }
+            // Kept for the next strip down if its box reaches into it (strips
+            // drawn top down, as a panel scans; in any other order nothing
+            // kept is used, and the frame is the same): set up in its entry.
+            if (keep_tag && last >= rows_hi) keep = take_kept();
         }
         using raster::kWinding;
-        raster::Corner c[3];
+        raster::Corner corners[3];
+        raster::Setup setup;
+        raster::Corner* const c = keep ? keep->c : corners;
+        raster::Setup& s = keep ? keep->s : setup;
         for (int k = 0; k < 3; ++k) c[k] = {v[kWinding[k]]->r.x, v[kWinding[k]]->r.y, v[kWinding[k]]->r.depth};
-        raster::Setup s;
         if (!raster::setup_triangle(c, rows_lo, rows_hi, target.width, s)) {
             ++st.culled;
-            return;
+            return;  // (an entry taken stays empty)
         }
         ++st.rasterized;
         // Light only the vertices of triangles that are drawn.
@@ -164,7 +184,7 @@ struct FrameJob {
         }
         t.clipped = false;
         t.face = face;
-        draw(s, c, t);
+        draw(s, c, t, keep);
     }
 
     // The triangles [first, first + count) of the mesh: those facing away
@@ -174,17 +194,28 @@ struct FrameJob {
     template <bool kFaces, bool kRows>
     void triangles(const FaceTest& faces, uint32_t first, uint32_t count, int16_t* rows) {
         uint32_t skipped = 0;
+        const int lo = rows_lo, hi = rows_hi;  // in registers (the stores below may alias members)
         for (uint32_t i = first; i < first + count; ++i) {
             if constexpr (kRows) {
                 int16_t* const r = rows + 2 * i;
-                if (r[1] < rows_lo || r[0] >= rows_hi) {
+                if (r[1] < lo || r[0] >= hi) {
                     ++skipped;
                     continue;
                 }
                 rows_of = r;
+                rows_known = r[0] != kRowsUnknown[0];
+                // Set up by an earlier strip and kept: drawn from what it kept.
+                const uint32_t n = triangles_before + i;
+                Kept<Shader>& k = kept[kept_of[n]];
+                if (k.tag == n + 1) {
+                    draw_kept(k);
+                    continue;
+                }
+                keep_tag = n + 1;
             }
             if constexpr (kFaces) {
-                if (faces.back(mesh.faces[i])) {
+                // (Known rows: it passed the test in an earlier strip.)
+                if (!(kRows && rows_known) && faces.back(mesh.faces[i])) {
                     if constexpr (kRows) rows_of[0] = kRowsNone[0], rows_of[1] = kRowsNone[1];
                     ++st.culled;
                     continue;
@@ -205,36 +236,88 @@ struct FrameJob {
         if (tag(k) == id) slot(k) = s;
     }
 
-    void draw(const raster::Setup& s, const raster::Corner c[3], const TriangleIn& t) {
+    // keep: the entry that s and c are in, for the rest too (null: none).
+    void draw(const raster::Setup& s, const raster::Corner c[3], const TriangleIn& t, Kept<Shader>* keep) {
         Corners corners;
-        typename Shader::Triangle tri;
+        typename Shader::Triangle triangle;
+        typename Shader::Triangle& tri = keep ? keep->tri : triangle;
         const int variant = tri.setup(u, t, corners);
-        const int slot = Shader::stats_slot(variant);
-        ++st.variant[slot < 4 ? slot : 3];
+        count_variant(variant);
         constexpr uint32_t kHalfDepth = 1u << (raster::kDepthStep - 1);
         const int32_t z[3][1] = {{static_cast<int32_t>((c[0].depth << raster::kDepthStep) + kHalfDepth)},
                                  {static_cast<int32_t>((c[1].depth << raster::kDepthStep) + kHalfDepth)},
                                  {static_cast<int32_t>((c[2].depth << raster::kDepthStep) + kHalfDepth)}};
-        raster::Plane depth;
+        raster::Plane depth_plane;
+        raster::Plane& depth = keep ? keep->depth : depth_plane;
         const int32_t* zc[3] = {z[0], z[1], z[2]};
         raster::make_planes<1>(s, zc, 0, &depth);
-        dispatch(s, c, depth, corners, tri, variant, Int<0>());
+        if (keep) keep->tag = keep_tag, keep->variant = variant;
+        dispatch(s, c, depth, corners, tri, variant, Int<0>(), keep);
+    }
+
+    // The ring's next entry for the triangle being drawn, emptied (kept.h).
+    Kept<Shader>* take_kept() {
+        const uint32_t slot = *kept_next;
+        *kept_next = (slot + 1) & (kKeptSlots - 1);
+        kept_of[keep_tag - 1] = static_cast<uint8_t>(slot);
+        kept[slot].tag = 0;
+        return &kept[slot];
+    }
+
+    void count_variant(int variant) {
+        const int slot = Shader::stats_slot(variant);
+        ++st.variant[slot < 4 ? slot : 3];
+    }
+
+    // A kept triangle in this strip: its box clipped to the strip's rows, the
+    // rest as the strip that kept it set it up.
+    // (In place: the entry is the triangle as set up for this strip after it.)
+    void draw_kept(Kept<Shader>& k) {
+        const int py0 = k.s.py0;
+        if (!raster::clip_rows(k.s, rows_lo, rows_hi)) {
+            ++st.culled;
+            return;
+        }
+        ++st.rasterized, ++st.kept;
+        count_variant(k.variant);
+        traverse_kept(k, static_cast<uint32_t>(k.s.py0 - py0), Int<0>());
+    }
+
+    template <int V>
+    void traverse_kept(Kept<Shader>& k, uint32_t dy, Int<V>) {
+        if constexpr (V < Shader::kVariants) {
+            if (k.variant != V) return traverse_kept(k, dy, Int<V + 1>());
+            using F = typename Shader::template Frag<V>;
+            QR_PROFILE(kStagePixel);
+            if constexpr (F::kPrecise) {
+                // Their starts move with the box's first row (setup.h: PrecisePlane).
+                for (int j = 0; j < F::kVaryings; ++j) k.v.precise[j].start += dy * k.v.precise[j].gy;
+                raster::traverse<F>(k.s, k.c, k.depth, k.v.precise, const_of<V>(k.tri), u, target, st);
+            } else {
+                (void)dy;
+                raster::traverse<F>(k.s, k.c, k.depth, k.v.plane, const_of<V>(k.tri), u, target, st);
+            }
+            QR_PROFILE(kStageSetup);
+        }
     }
 
     template <int V>
     void dispatch(const raster::Setup& s, const raster::Corner* c, const raster::Plane& depth, const Corners& corners,
-                  const typename Shader::Triangle& tri, int variant, Int<V>) {
+                  const typename Shader::Triangle& tri, int variant, Int<V>, Kept<Shader>* keep) {
         if constexpr (V < Shader::kVariants) {
-            if (variant != V) return dispatch(s, c, depth, corners, tri, variant, Int<V + 1>());
+            if (variant != V) return dispatch(s, c, depth, corners, tri, variant, Int<V + 1>(), keep);
             using F = typename Shader::template Frag<V>;
+            static_assert(F::kVaryings <= Kept<Shader>::kPlanes, "Kept holds the most planes of a program");
             if constexpr (F::kPrecise) {
-                raster::PrecisePlane planes[F::kVaryings > 0 ? F::kVaryings : 1];
+                raster::PrecisePlane local[F::kVaryings > 0 ? F::kVaryings : 1];
+                raster::PrecisePlane* const planes = keep ? keep->v.precise : local;
                 for (int j = 0; j < F::kVaryings; ++j)
                     planes[j] = raster::make_precise_plane(s, corners.v[0][j], corners.v[1][j], corners.v[2][j]);
                 QR_PROFILE(kStagePixel);
                 raster::traverse<F>(s, c, depth, planes, const_of<V>(tri), u, target, st);
             } else {
-                raster::Plane planes[F::kVaryings > 0 ? F::kVaryings : 1];
+                raster::Plane local[F::kVaryings > 0 ? F::kVaryings : 1];
+                raster::Plane* const planes = keep ? keep->v.plane : local;
                 plane_groups<F>(s, corners, planes, Int<0>());
                 QR_PROFILE(kStagePixel);
                 raster::traverse<F>(s, c, depth, planes, const_of<V>(tri), u, target, st);
@@ -327,7 +410,7 @@ struct FrameJob {
             t.clipped = true;
             t.data[0] = t.data[1] = t.data[2] = nullptr;
             t.face = nullptr;
-            draw(s, c, t);
+            draw(s, c, t, nullptr);
         }
     }
 };
@@ -358,6 +441,10 @@ void render_with(const FixedScene& scene, FrameState& fs, Target& t, Workspace& 
         FrameJob<Shader> f{mesh, os.view, os.u, t, st, a.memory, a.capacity, a.cache, lo, hi};
         f.track_rows = track_rows;
         int16_t* const tri_rows = fs.triangle_rows && track_rows ? a.triangle_rows + 2 * triangles_before : nullptr;
+        f.kept = reinterpret_cast<Kept<Shader>*>(a.kept);
+        f.kept_of = a.kept_of;
+        f.kept_next = &fs.kept_next;
+        f.triangles_before = triangles_before;
         triangles_before += mesh.triangle_count;
         int16_t* rows = fs.rows() + 2 * os.first_row_entry;
         for (uint16_t k = 0; k < os.clusters; ++k) {

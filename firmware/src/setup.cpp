@@ -38,6 +38,7 @@ bool setup_triangle(const Corner c[3], int rows_lo, int rows_hi, int width, Setu
     int px1 = (maxx - kHalf) >> kSubpixelBits;
     int py0 = (miny - kHalf + kOne - 1) >> kSubpixelBits;
     int py1 = (maxy - kHalf) >> kSubpixelBits;
+    s.row_first = py0, s.row_last = py1;
     s.clipped_box = px0 < 0 || px1 >= width;
     px0 = px0 < 0 ? 0 : px0, px1 = px1 >= width ? width - 1 : px1;
     py0 = py0 < rows_lo ? rows_lo : py0, py1 = py1 >= rows_hi ? rows_hi - 1 : py1;

@@ -53,6 +53,7 @@ struct Plane {
 
 struct Setup {
     int px0, px1, py0, py1;  // pixels, clipped to the target
+    int row_first, row_last; // the box's rows before the target's clip (clip_rows)
     bool wide;               // int64 edge functions
     bool clipped_box;        // the box was cut by the target's edges
     // Edge k runs from vertex k to vertex k+1; E >= 0 inside (after the bias).
@@ -100,6 +101,23 @@ inline PrecisePlane make_precise_plane(const Setup& s, int64_t f0, int64_t f1, i
 // on the y-down screen. Returns false (nothing to draw) for a back face, a
 // zero-area triangle or an empty box.
 bool setup_triangle(const Corner c[3], int rows_lo, int rows_hi, int width, Setup& s);
+
+// A set-up triangle's box clipped to rows [rows_lo, rows_hi) instead of the
+// target's it was set up for (another strip of the frame), the edge functions
+// moved to its new first row: exactly what setup_triangle would give there.
+// False when the box has none of those rows.
+inline bool clip_rows(Setup& s, int rows_lo, int rows_hi) {
+    const int py0 = s.row_first < rows_lo ? rows_lo : s.row_first;
+    const int py1 = s.row_last >= rows_hi ? rows_hi - 1 : s.row_last;
+    if (py0 > py1) return false;
+    const int32_t dy = py0 - s.py0;
+    for (int k = 0; k < 3; ++k) {
+        if (s.wide) s.e64[k] += static_cast<int64_t>(dy) * s.ey[k];
+        else s.e[k] += dy * s.ey[k];  // E at a pixel centre of the box: below 2^30 (setup.cpp)
+    }
+    s.py0 = py0, s.py1 = py1;
+    return true;
+}
 
 // The mesh corner each of the rasterizer's corners is.
 constexpr int kWinding[3] = {0, 2, 1};

@@ -2,6 +2,7 @@
 #include "workspace.h"
 
 #include "frame_state.h"
+#include "kept.h"
 
 #include "shaders_cpp/diffuse.h"
 #include "shaders_cpp/gouraud.h"
@@ -18,6 +19,17 @@ uint32_t record_bytes(Shading s, bool cache) {
     return 0;
 }
 
+uint32_t kept_stride(Shading s) {
+    switch (s) {
+        case Shading::diffuse: return sizeof(Kept<DiffuseShader>);
+        case Shading::gouraud: return sizeof(Kept<GouraudShader>);
+        case Shading::phong: return sizeof(Kept<PhongShader>);
+    }
+    return 0;
+}
+
+uint32_t kept_bytes(Shading s) { return (kKeptSlots * kept_stride(s) + 7u) & ~7u; }
+
 RecordArea record_area(const FixedScene& scene, Shading shading, const Workspace& work) {
     const uint32_t head = frame_state_bytes(scene), area = work.bytes - head;
     RecordArea a;
@@ -25,10 +37,12 @@ RecordArea record_area(const FixedScene& scene, Shading shading, const Workspace
     a.cache = area / record_bytes(shading, false) < scene.vertex_count;
     a.stride = record_bytes(shading, a.cache);
     a.capacity = a.cache ? area / a.stride : scene.vertex_count;
-    const uint32_t records = a.capacity * a.stride;
-    a.triangle_rows = !a.cache && area - records >= triangle_rows_bytes(scene.triangle_count)
-                          ? reinterpret_cast<int16_t*>(a.memory + records)
-                          : nullptr;
+    // The triangles' rows and entries after the records, the kept triangles 8-byte aligned after them.
+    const uint32_t records = a.capacity * a.stride, kept = (records + triangle_rows_bytes(scene.triangle_count) + 7u) & ~7u;
+    const bool extras = !a.cache && area >= kept + kept_bytes(shading);
+    a.triangle_rows = extras ? reinterpret_cast<int16_t*>(a.memory + records) : nullptr;
+    a.kept_of = extras ? a.memory + records + 4 * scene.triangle_count : nullptr;
+    a.kept = extras ? a.memory + kept : nullptr;
     return a;
 }
 
@@ -41,7 +55,8 @@ uint32_t workspace_cache_bytes(const FixedScene& scene, uint16_t slots, Shading 
 }
 
 uint32_t workspace_strip_bytes(const FixedScene& scene, Shading shading) {
-    return workspace_bytes(scene, shading) + triangle_rows_bytes(scene.triangle_count);
+    const uint32_t records = static_cast<uint32_t>(scene.vertex_count) * record_bytes(shading, false);
+    return frame_state_bytes(scene) + ((records + triangle_rows_bytes(scene.triangle_count) + 7u) & ~7u) + kept_bytes(shading);
 }
 
 namespace {

@@ -20,7 +20,7 @@ inline bool render_strip(const qr::FixedScene& scene, qr::Target& strip, qr::Wor
     if (ticks) *ticks += qr_ticks_since(t0);
     total.shaded += st.shaded, total.fragments += st.fragments, total.triangles = st.triangles;
     total.rasterized += st.rasterized, total.culled += st.culled, total.clipped += st.clipped;
-    total.skipped += st.skipped;
+    total.skipped += st.skipped, total.kept += st.kept;
     for (int v = 0; v < 4; ++v) total.variant[v] += st.variant[v];
     return drawn;
 }

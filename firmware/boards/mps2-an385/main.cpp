@@ -146,7 +146,8 @@ int main() {
                   << " pixel=" << in(qr_profile.ticks[qr::kStagePixel]) << " other=" << in(qr_profile.ticks[qr::kStageFrame])
                   << " ticks=" << ticks << " covered=" << covered << " shaded=" << stats.shaded
                   << " fragments=" << stats.fragments << " triangles=" << stats.triangles
-                  << " rasterized=" << stats.rasterized << " culled=" << stats.culled << " clipped=" << stats.clipped
+                  << " rasterized=" << stats.rasterized << " kept=" << stats.kept << " culled=" << stats.culled
+                  << " skipped=" << stats.skipped << " clipped=" << stats.clipped
                   << " variants=" << stats.variant[0] << "," << stats.variant[1] << "," << stats.variant[2] << "," << stats.variant[3];
                 report.line(t);
             }

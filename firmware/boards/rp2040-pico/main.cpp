@@ -357,7 +357,7 @@ int main() {
         const FrameLog& l = g_log[f];
         t << "frame " << f << " mode=" << kModeNames[l.mode] << " pose=" << static_cast<int>(l.pose)
           << " rotate=" << qr_scene::kPoseNames[l.pose] << (l.drawn ? "" : " FAILED") << " shaded=" << l.stats.shaded
-          << " fragments=" << l.stats.fragments << " rasterized=" << l.stats.rasterized << " culled=" << l.stats.culled
+          << " fragments=" << l.stats.fragments << " rasterized=" << l.stats.rasterized << " kept=" << l.stats.kept << " culled=" << l.stats.culled
           << " update=" << kUpdateName << " changed_pixels=" << l.update.changed_pixels
           << " sent_pixels=" << l.update.sent_pixels << " windows=" << l.update.windows;
         uart_line(t);

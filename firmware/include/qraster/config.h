@@ -72,6 +72,19 @@
 #define QR_CLUSTER_TRIANGLES 32
 #endif
 
+// Triangles kept between strips (firmware/src/kept.h) where the workspace
+// has room (workspace_strip_bytes): a power of two up to 256, each entry 320
+// B (diffuse, gouraud) or 400 B (phong). 30 strips of 8 rows set up 896
+// triangles again without them; with 64 entries 823 of those are drawn
+// from an entry, with 128 895 (test_strips). M3, pose 0,
+// diffuse / gouraud / phong (mcu-profile of qraster_mps2_strips,
+// render_strips with its clears and copies): 4.550 / 4.633 / 6.740 M with
+// 32, 4.167 / 4.249 / 6.107 M with 64, 4.128 / 4.210 / 6.048 M with 128. 64:
+// within 1 % of 128 in half the RAM.
+#ifndef QR_KEPT_TRIANGLES
+#define QR_KEPT_TRIANGLES 64
+#endif
+
 // Specular power: 0 = table indexed by 1 - x with linear interpolation (the
 // default), 1 = table without interpolation (nearest entry), 2 = repeated
 // squaring (exact for integer s, no table), 3 = table indexed by x itself,

@@ -25,6 +25,7 @@ struct RenderStats {
     uint32_t culled;      // back-facing or zero-area (sub-)triangles, or an empty box
     uint32_t skipped;     // triangles of clusters whose sphere misses the target's rows (scene.h), or
                           // that an earlier strip found outside them (workspace_strip_bytes)
+    uint32_t kept;        // of the rasterized, those drawn from an earlier strip's setup (workspace_strip_bytes)
     uint32_t fragments;   // pixel centres inside a triangle
     uint32_t shaded;      // fragments that passed the depth test
     uint32_t variant[4];  // rasterized triangles by the fragment program the shader chose (shaders_cpp)
@@ -52,10 +53,13 @@ uint32_t workspace_bytes_all_modes(const FixedScene& scene);
 // Bytes for the frame state and a direct-mapped cache of `slots` records (fewer than the vertices).
 uint32_t workspace_cache_bytes(const FixedScene& scene, uint16_t slots, Shading shading);
 // Bytes for a frame drawn in strips where RAM allows: workspace_bytes and,
-// after the records, the pixel rows of each triangle (4 B a triangle). The
-// first strip that looks at a triangle keeps its rows (or that it faces away
-// or lies outside the view); later strips skip it, unlooked at, unless it
-// reaches their rows. A workspace of at least this much turns them on.
+// after the records, the pixel rows of each triangle (4 B a triangle) and
+// room for QR_KEPT_TRIANGLES set-up triangles. The first strip that looks at
+// a triangle keeps its rows (or that it faces away or lies outside the
+// view); later strips skip it, unlooked at, unless it reaches their rows.
+// A triangle set up across a strip border is kept for the next strip, which
+// draws it without setting it up again. A workspace of at least this much
+// turns both on.
 uint32_t workspace_strip_bytes(const FixedScene& scene, Shading shading);
 uint32_t workspace_strip_bytes_all_modes(const FixedScene& scene);
 
