@@ -59,7 +59,7 @@ struct FrameState {
     Shading shading;
     uint8_t objects;        // the scene's mesh_count
     bool triangle_rows;     // the workspace holds the triangles' rows (RecordArea), begun unknown
-    uint32_t kept_next;     // the next entry of the kept triangles' ring (kept.h)
+    uint8_t kept_next;      // the next entry of the kept triangles' ring (kept.h: at most 256)
     uint16_t row_entries;   // entries of rows(): every object's clusters (1 for an object without)
     int16_t width, height;  // of the frame
     // Followed by ObjectState object(k) for each object, then int16_t

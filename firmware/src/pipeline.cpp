@@ -61,7 +61,7 @@ struct FrameJob {
     // the triangle being drawn if it may be kept, else 0.
     Kept<Shader>* kept = nullptr;
     uint8_t* kept_of = nullptr;
-    uint32_t* kept_next = nullptr;
+    uint8_t* kept_next = nullptr;
     uint32_t keep_tag = 0;
     uint32_t triangles_before = 0;  // the earlier objects' triangles (triangle numbers over all objects)
     // The cache slot of record id: id mod capacity, a mask for a power of two
@@ -258,7 +258,7 @@ struct FrameJob {
     // The ring's next entry for the triangle being drawn, emptied (kept.h).
     Kept<Shader>* take_kept() {
         const uint32_t slot = *kept_next;
-        *kept_next = (slot + 1) & (kKeptSlots - 1);
+        *kept_next = static_cast<uint8_t>((slot + 1) & (kKeptSlots - 1));
         kept_of[keep_tag - 1] = static_cast<uint8_t>(slot);
         kept[slot].tag = 0;
         return &kept[slot];
