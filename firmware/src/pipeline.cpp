@@ -148,14 +148,13 @@ struct FrameJob {
             }
             // Kept for the next strip down if its box reaches into it (strips
             // drawn top down, as a panel scans; in any other order nothing
-            // kept is used, and the frame is the same): set up in its entry.
+            // kept is used, and the frame is the same). (Copied there, not
+            // set up there: the whole frame's code stays as it was.)
             if (keep_tag && last >= rows_hi) keep = take_kept();
         }
         using raster::kWinding;
-        raster::Corner corners[3];
-        raster::Setup setup;
-        raster::Corner* const c = keep ? keep->c : corners;
-        raster::Setup& s = keep ? keep->s : setup;
+        raster::Corner c[3];
+        raster::Setup s;
         for (int k = 0; k < 3; ++k) c[k] = {v[kWinding[k]]->r.x, v[kWinding[k]]->r.y, v[kWinding[k]]->r.depth};
         if (!raster::setup_triangle(c, rows_lo, rows_hi, target.width, s)) {
             ++st.culled;
@@ -192,7 +191,7 @@ struct FrameJob {
     // triangle's rows (rows + 2 i) found by an earlier strip skip it here
     // before any of that, and what this strip finds is kept there.
     template <bool kFaces, bool kRows>
-    void triangles(const FaceTest& faces, uint32_t first, uint32_t count, int16_t* rows) {
+    __attribute__((always_inline)) void triangles(const FaceTest& faces, uint32_t first, uint32_t count, int16_t* rows) {
         uint32_t skipped = 0;
         const int lo = rows_lo, hi = rows_hi;  // in registers (the stores below may alias members)
         for (uint32_t i = first; i < first + count; ++i) {
@@ -236,27 +235,32 @@ struct FrameJob {
         if (tag(k) == id) slot(k) = s;
     }
 
-    // keep: the entry that s and c are in, for the rest too (null: none).
+    // keep: the entry to copy it all to as well (null: none).
     void draw(const raster::Setup& s, const raster::Corner c[3], const TriangleIn& t, Kept<Shader>* keep) {
         Corners corners;
-        typename Shader::Triangle triangle;
-        typename Shader::Triangle& tri = keep ? keep->tri : triangle;
+        typename Shader::Triangle tri;
         const int variant = tri.setup(u, t, corners);
         count_variant(variant);
         constexpr uint32_t kHalfDepth = 1u << (raster::kDepthStep - 1);
         const int32_t z[3][1] = {{static_cast<int32_t>((c[0].depth << raster::kDepthStep) + kHalfDepth)},
                                  {static_cast<int32_t>((c[1].depth << raster::kDepthStep) + kHalfDepth)},
                                  {static_cast<int32_t>((c[2].depth << raster::kDepthStep) + kHalfDepth)}};
-        raster::Plane depth_plane;
-        raster::Plane& depth = keep ? keep->depth : depth_plane;
+        raster::Plane depth;
         const int32_t* zc[3] = {z[0], z[1], z[2]};
         raster::make_planes<1>(s, zc, 0, &depth);
-        if (keep) keep->tag = keep_tag, keep->variant = variant;
+        if (keep) store_kept(*keep, s, c, depth, tri, variant);
         dispatch(s, c, depth, corners, tri, variant, Int<0>(), keep);
     }
 
+    __attribute__((noinline)) void store_kept(Kept<Shader>& k, const raster::Setup& s, const raster::Corner c[3],
+                                              const raster::Plane& depth, const typename Shader::Triangle& tri, int variant) {
+        k.tag = keep_tag, k.variant = variant;
+        k.s = s, k.depth = depth, k.tri = tri;
+        for (int j = 0; j < 3; ++j) k.c[j] = c[j];
+    }
+
     // The ring's next entry for the triangle being drawn, emptied (kept.h).
-    Kept<Shader>* take_kept() {
+    __attribute__((noinline)) Kept<Shader>* take_kept() {
         const uint32_t slot = *kept_next;
         *kept_next = static_cast<uint8_t>((slot + 1) & (kKeptSlots - 1));
         kept_of[keep_tag - 1] = static_cast<uint8_t>(slot);
@@ -264,7 +268,7 @@ struct FrameJob {
         return &kept[slot];
     }
 
-    void count_variant(int variant) {
+    __attribute__((always_inline)) void count_variant(int variant) {
         const int slot = Shader::stats_slot(variant);
         ++st.variant[slot < 4 ? slot : 3];
     }
@@ -272,7 +276,7 @@ struct FrameJob {
     // A kept triangle in this strip: its box clipped to the strip's rows, the
     // rest as the strip that kept it set it up.
     // (In place: the entry is the triangle as set up for this strip after it.)
-    void draw_kept(Kept<Shader>& k) {
+    __attribute__((noinline)) void draw_kept(Kept<Shader>& k) {
         const int py0 = k.s.py0;
         if (!raster::clip_rows(k.s, rows_lo, rows_hi)) {
             ++st.culled;
@@ -309,16 +313,16 @@ struct FrameJob {
             using F = typename Shader::template Frag<V>;
             static_assert(F::kVaryings <= Kept<Shader>::kPlanes, "Kept holds the most planes of a program");
             if constexpr (F::kPrecise) {
-                raster::PrecisePlane local[F::kVaryings > 0 ? F::kVaryings : 1];
-                raster::PrecisePlane* const planes = keep ? keep->v.precise : local;
+                raster::PrecisePlane planes[F::kVaryings > 0 ? F::kVaryings : 1];
                 for (int j = 0; j < F::kVaryings; ++j)
                     planes[j] = raster::make_precise_plane(s, corners.v[0][j], corners.v[1][j], corners.v[2][j]);
+                if (keep) __builtin_memcpy(keep->v.precise, planes, sizeof planes);
                 QR_PROFILE(kStagePixel);
                 raster::traverse<F>(s, c, depth, planes, const_of<V>(tri), u, target, st);
             } else {
-                raster::Plane local[F::kVaryings > 0 ? F::kVaryings : 1];
-                raster::Plane* const planes = keep ? keep->v.plane : local;
+                raster::Plane planes[F::kVaryings > 0 ? F::kVaryings : 1];
                 plane_groups<F>(s, corners, planes, Int<0>());
+                if (keep) __builtin_memcpy(keep->v.plane, planes, sizeof planes);
                 QR_PROFILE(kStagePixel);
                 raster::traverse<F>(s, c, depth, planes, const_of<V>(tri), u, target, st);
             }
