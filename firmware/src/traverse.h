@@ -16,6 +16,7 @@
 #include "qraster/pipeline.h"
 #include "setup.h"
 #include "span_armv6m.h"
+#include "walk_armv6m.h"
 
 namespace qr {
 namespace raster {
@@ -241,15 +242,15 @@ inline bool full_span(const Setup& s, const int32_t r[3], int32_t& xl_out, int32
 // row. Rows through a vertex, where a pixel centre may lie on the edge not
 // followed, get the full test.
 struct Walker {
-    const Setup& s;
-    SpanStart* out;
-    int n;
+    const Setup* setup;
+    SpanStart* o;  // the next span
 
     void vertex_row(int y) {
+        const Setup& s = *setup;
         const int32_t dy = y - s.py0;
         const int32_t r[3] = {s.e[0] + dy * s.ey[0], s.e[1] + dy * s.ey[1], s.e[2] + dy * s.ey[2]};
         int32_t xl, xr, cc[3];
-        if (full_span(s, r, xl, xr, cc)) out[n++] = SpanStart{y, xl, xr};
+        if (full_span(s, r, xl, xr, cc)) *o++ = SpanStart{y, xl, xr};
     }
 
     // Rows [y0, y1] between vertex rows, bounded by edges el (left) and er
@@ -268,9 +269,10 @@ struct Walker {
     // every step bounded, both directions tested each row.
     void half_clipped(int y0, int y1, int el, int er) {
         if (y0 > y1) return;
+        const Setup& s = *setup;
         const int px0 = s.px0, px1 = s.px1;
         Bounds b(s, y0, el, er);
-        SpanStart* o = out + n;
+        SpanStart* o = this->o;
         for (int y = y0, rows = y1 - y0 + 1;; ++y) {
             // Left boundary: the first x with E_l >= 0; right: the last with E_r >= 0.
             while (b.cl < 0 && b.xl < px1) ++b.xl, b.cl += b.exl;
@@ -281,7 +283,7 @@ struct Walker {
             if (--rows == 0) break;
             b.cl += b.eyl, b.cr += b.eyr;
         }
-        n = static_cast<int>(o - out);
+        this->o = o;
     }
 
     // A box that holds the triangle: each boundary is inside it and moves
@@ -292,13 +294,14 @@ struct Walker {
     template <bool kLeftOut, bool kRightOut>
     void half_monotone(int y0, int y1, int el, int er) {
         if (y0 > y1) return;
+        const Setup& s = *setup;
         Bounds b(s, y0, el, er);
         int32_t cl = b.cl, cr = b.cr;
         int xl = b.xl, xr = b.xr;
         const int32_t exl = b.exl, exr = b.exr, eyl = b.eyl, eyr = b.eyr;
         while (cl < 0) ++xl, cl += exl;
         while (cr < 0) --xr, cr -= exr;
-        SpanStart* o = out + n;
+        SpanStart* o = this->o;
         for (int y = y0, rows = y1 - y0 + 1;; ++y) {
             if (xl <= xr) *o++ = SpanStart{y, xl, xr};
             if (--rows == 0) break;
@@ -314,9 +317,24 @@ struct Walker {
                 while (cr < 0) --xr, cr -= exr;
             }
         }
-        n = static_cast<int>(o - out);
+        this->o = o;
     }
     void half_inside(int y0, int y1, int el, int er) {
+#if defined(QR_WALK_ARMV6M)
+        const Setup& s = *setup;
+        // On ARMv6-M in walk_armv6m.h (the C++ below is its reference in
+        // firmware.mps2.m0.walk).
+        static_assert(sizeof(void*) == 4 && offsetof(Walker, o) == 4, "Walker as walk_rows reads it");
+        static_assert(offsetof(Setup, px0) == 0 && offsetof(Setup, px1) == 4 && offsetof(Setup, py0) == 8 &&
+                          offsetof(Setup, ex) == offsetof(Setup, e) + 12 && offsetof(Setup, ey) == offsetof(Setup, e) + 24,
+                      "Setup as walk_rows reads it");
+        if (y0 <= y1) walk_rows(this, y0, y1, &s.e[el], &s.e[er]);
+#else
+        half_inside_cpp(y0, y1, el, er);
+#endif
+    }
+    void half_inside_cpp(int y0, int y1, int el, int er) {
+        const Setup& s = *setup;
         const bool lo = s.ey[el] > 0, ro = s.ey[er] > 0;
         if (lo) {
             if (ro) half_monotone<true, true>(y0, y1, el, er);
@@ -339,8 +357,10 @@ inline void rows_between(int32_t a, int32_t b, int lo, int hi, int& y0, int& y1)
 
 constexpr int kWalkRows = 32;  // the walker's rows per triangle (taller small ones take the full test per row)
 
-inline void walk(Walker& w, const Corner c[3], bool bounded) {
-    const Setup& s = w.s;
+// W: Walker, or a type with its members (firmware.mps2.m0.walk's C++ walker).
+template <class W>
+inline void walk(W& w, const Corner c[3], bool bounded) {
+    const Setup& s = *w.setup;
     // top t, middle m, bottom b by y (ties in any order: their rows are vertex rows).
     int t = 0, b = 0;
     for (int k = 1; k < 3; ++k) {
@@ -386,9 +406,9 @@ void traverse(const Setup& s, const Corner corners[3], const Plane& depth, const
     uint32_t fragments = 0, hidden = 0;
     if (!s.wide && s.py1 - s.py0 < kWalkRows) {
         SpanStart spans[kWalkRows];
-        Walker w{s, spans, 0};
+        Walker w{&s, spans};
         walk(w, corners, s.clipped_box);
-        hidden = run_spans<Frag, P>(spans, w.n, Bary(s), depth, var, k, u, t, fragments);
+        hidden = run_spans<Frag, P>(spans, static_cast<int>(w.o - spans), Bary(s), depth, var, k, u, t, fragments);
     } else if (!s.wide) {
         // A tall small triangle: the walker's rows in passes of kWalkRows.
         int32_t r[3] = {s.e[0], s.e[1], s.e[2]};

@@ -1,0 +1,173 @@
+// Stage 4's span walker on ARMv6-M: the rows between two vertex rows of a
+// small triangle whose box holds it (traverse.h's Walker::half_monotone, all
+// four of its forms), each row's span found by stepping the two bounding
+// edges' functions.
+//
+// The same steps as half_monotone, so the same spans: both boundaries walked
+// in from the box's ends on the first row (the left one while E_l < 0, the
+// right one while E_r < 0), then on every later row each edge's function
+// moved down by its ey and its boundary stepped in its one direction (the
+// left one leftwards while E_l - ex_l >= 0 when ey_l > 0, else rightwards
+// while E_l < 0; the right one likewise), a span stored where xl <= xr. The
+// tests are the signs of the stepped values, as GCC compiles the C++ (which
+// relies on them fitting int32, setup.h's small-triangle bound). For the
+// outward forms the register holds E_l - ex_l (E_r + ex_r), the value tested,
+// so a step is two instructions and a branch either way. What differs from
+// the C++ is where the values live: the bunny's halves are short (2.5 rows
+// on average, about 3.5 steps to walk in on the first), so the cost is in
+// the setup of each half, and GCC's code for it saved and restored all four
+// high registers, kept the steps and the row count on the stack and moved
+// them through the high registers in the row loop: 163 instructions a half
+// (mcu-profile, mps2-m0 build, pose 0, gouraud: 3114 halves, 509 k
+// instructions; the M3's C++ takes 91). Here the span's row, ends and the
+// two edge functions and x steps stay in r0-r7, the two y steps in r8, r9,
+// the last row in r12, and a span is stored by one STM.
+// firmware.mps2.m0.walk checks it on the device against the C++.
+#pragma once
+#include <stdint.h>
+
+#if defined(__ARM_ARCH_6M__)
+#define QR_WALK_ARMV6M 1
+
+namespace qr {
+namespace raster {
+
+// One form's rows after the first row's walk-in: LEFT and RIGHT step the
+// boundaries of the next row (r1 its y); a span {y, xl, xr} from r1-r3 by one
+// STM; label 49 the end.
+#define QR_WALK_ROWS(LEFT, RIGHT) \
+        "ldr r0, [sp, #0]\n\t"  /* the next span: walker->o */ \
+        "ldr r0, [r0, #4]\n\t" \
+        "1:\n\t" \
+        "cmp r2, r3\n\t" \
+        "bgt 2f\n\t" \
+        "stmia r0!, {r1, r2, r3}\n\t" \
+        "2:\n\t" \
+        "cmp r1, r12\n\t" \
+        "beq 49f\n\t" \
+        "adds r1, #1\n\t" \
+        "add r4, r8\n\t" \
+        "cmp r4, #0\n\t" \
+        LEFT \
+        "add r5, r9\n\t" \
+        "cmp r5, #0\n\t" \
+        RIGHT
+// The left boundary: inward (rightwards while E_l < 0), or outward with r4 =
+// E_l - ex_l (leftwards while that is >= 0).
+#define QR_WALK_LEFT_IN \
+        "bge 3f\n\t" \
+        "0:\n\t" \
+        "adds r2, #1\n\t" \
+        "adds r4, r4, r6\n\t" \
+        "bmi 0b\n\t" \
+        "3:\n\t"
+#define QR_WALK_LEFT_OUT \
+        "blt 3f\n\t" \
+        "0:\n\t" \
+        "subs r2, #1\n\t" \
+        "subs r4, r4, r6\n\t" \
+        "bpl 0b\n\t" \
+        "3:\n\t"
+// The right boundary, then the next row (label 1): inward (leftwards while
+// E_r < 0), or outward with r5 = E_r + ex_r (rightwards while that is >= 0).
+#define QR_WALK_RIGHT_IN \
+        "bge 1b\n\t" \
+        "0:\n\t" \
+        "subs r3, #1\n\t" \
+        "subs r5, r5, r7\n\t" \
+        "bmi 0b\n\t" \
+        "b 1b\n\t"
+#define QR_WALK_RIGHT_OUT \
+        "blt 1b\n\t" \
+        "0:\n\t" \
+        "adds r3, #1\n\t" \
+        "adds r5, r5, r7\n\t" \
+        "bpl 0b\n\t" \
+        "b 1b\n\t"
+
+// Rows y0 <= y1 of a half (traverse.h's Walker::half_inside): `walker` the
+// Walker (its Setup* at 0, its next span at 4, which this advances), `el`
+// and `er` the left and right edges' e[k] in the Setup (ex[k] 12 bytes on,
+// ey[k] 24), the Setup's px0, px1, py0 at 0, 4, 8: offsets checked in
+// traverse.h.
+__attribute__((always_inline)) inline void walk_rows(void* walker, int32_t y0, int32_t y1, const int32_t* el, const int32_t* er) {
+    register void* r0 __asm("r0") = walker;
+    register int32_t r1 __asm("r1") = y0;
+    register const int32_t* r2 __asm("r2") = el;
+    register const int32_t* r3 __asm("r3") = er;
+    register int32_t r12 __asm("r12") = y1;
+    __asm volatile(
+        ".syntax unified\n\t"
+        // r7 (the frame pointer of an unoptimised build) saved, and the walker.
+        "push {r0, r7}\n\t"
+        "ldr r0, [r0, #0]\n\t"  // the Setup
+        "ldr r4, [r0, #8]\n\t"  // y0 - py0
+        "subs r4, r1, r4\n\t"
+        "ldr r5, [r3, #24]\n\t"  // r5 E_r at (px0, y0), r9 ey_r, r7 ex_r
+        "mov r9, r5\n\t"
+        "muls r5, r4\n\t"
+        "ldr r6, [r3, #0]\n\t"
+        "adds r5, r5, r6\n\t"
+        "ldr r7, [r3, #12]\n\t"
+        "ldr r6, [r2, #24]\n\t"  // r4 E_l at (px0, y0), r8 ey_l, r6 ex_l
+        "mov r8, r6\n\t"
+        "muls r4, r6\n\t"
+        "ldr r6, [r2, #0]\n\t"
+        "adds r4, r4, r6\n\t"
+        "ldr r6, [r2, #12]\n\t"
+        "ldr r2, [r0, #0]\n\t"  // r2 xl = px0, r3 xr = px1, r5 E_r there
+        "ldr r3, [r0, #4]\n\t"
+        "subs r0, r3, r2\n\t"
+        "muls r0, r7\n\t"
+        "adds r5, r5, r0\n\t"
+        "cmp r4, #0\n\t"  // the first row: both walked in from the box's ends
+        "bge 2f\n\t"
+        "1:\n\t"
+        "adds r2, #1\n\t"
+        "adds r4, r4, r6\n\t"
+        "bmi 1b\n\t"
+        "2:\n\t"
+        "cmp r5, #0\n\t"
+        "bge 2f\n\t"
+        "1:\n\t"
+        "subs r3, #1\n\t"
+        "subs r5, r5, r7\n\t"
+        "bmi 1b\n\t"
+        "2:\n\t"
+        "mov r0, r8\n\t"  // the form: each boundary outward where its ey > 0
+        "cmp r0, #0\n\t"
+        "bgt 30f\n\t"
+        "mov r0, r9\n\t"
+        "cmp r0, #0\n\t"
+        "bgt 20f\n\t"
+        QR_WALK_ROWS(QR_WALK_LEFT_IN, QR_WALK_RIGHT_IN)
+        "20:\n\t"
+        "adds r5, r5, r7\n\t"
+        QR_WALK_ROWS(QR_WALK_LEFT_IN, QR_WALK_RIGHT_OUT)
+        "30:\n\t"
+        "subs r4, r4, r6\n\t"
+        "mov r0, r9\n\t"
+        "cmp r0, #0\n\t"
+        "bgt 40f\n\t"
+        QR_WALK_ROWS(QR_WALK_LEFT_OUT, QR_WALK_RIGHT_IN)
+        "40:\n\t"
+        "adds r5, r5, r7\n\t"
+        QR_WALK_ROWS(QR_WALK_LEFT_OUT, QR_WALK_RIGHT_OUT)
+        "49:\n\t"  // the walker's next span, r7 restored
+        "pop {r1, r7}\n\t"
+        "str r0, [r1, #4]\n\t"
+        ".syntax divided\n\t"  // GCC's mode for inline asm
+        : "+l"(r0), "+l"(r1), "+l"(r2), "+l"(r3)
+        : "r"(r12)
+        : "r4", "r5", "r6", "r8", "r9", "cc", "memory");
+}
+
+#undef QR_WALK_ROWS
+#undef QR_WALK_LEFT_IN
+#undef QR_WALK_LEFT_OUT
+#undef QR_WALK_RIGHT_IN
+#undef QR_WALK_RIGHT_OUT
+
+}  // namespace raster
+}  // namespace qr
+#endif
