@@ -319,6 +319,9 @@ struct Walker {
         }
         this->o = o;
     }
+#if defined(QR_WALK_ARMV6M)
+    __attribute__((always_inline))
+#endif
     void half_inside(int y0, int y1, int el, int er) {
 #if defined(QR_WALK_ARMV6M)
         const Setup& s = *setup;
@@ -326,8 +329,9 @@ struct Walker {
         // firmware.mps2.m0.walk).
         static_assert(sizeof(void*) == 4 && offsetof(Walker, o) == 4, "Walker as walk_rows reads it");
         static_assert(offsetof(Setup, px0) == 0 && offsetof(Setup, px1) == 4 && offsetof(Setup, py0) == 8 &&
+                          offsetof(Setup, py1) == 12 && offsetof(Setup, e) == 20 &&
                           offsetof(Setup, ex) == offsetof(Setup, e) + 12 && offsetof(Setup, ey) == offsetof(Setup, e) + 24,
-                      "Setup as walk_rows reads it");
+                      "Setup as walk_rows and walk_triangle read it");
         if (y0 <= y1) walk_rows(this, y0, y1, &s.e[el], &s.e[er]);
 #else
         half_inside_cpp(y0, y1, el, er);
@@ -396,6 +400,18 @@ inline void walk(W& w, const Corner c[3], bool bounded) {
     if (on(vrow[b]) && vrow[b] != vrow[m] && vrow[b] != vrow[t]) w.vertex_row(vrow[b]);
 }
 
+// The spans of a small triangle (what traverse stores): walk; on ARMv6-M a
+// triangle inside its box and without vertex rows (all but 1 in 85 of the
+// bunny's) whole in walk_armv6m.h.
+inline void find_spans(Walker& w, const Corner c[3], bool bounded) {
+#if defined(QR_WALK_ARMV6M)
+    static_assert(sizeof(Corner) == 12 && offsetof(Corner, y) == 4 && kSubpixelBits == 8,
+                  "Corner and the sub-pixels as walk_triangle reads them");
+    if (!bounded && walk_triangle(&w, c)) return;
+#endif
+    walk(w, c, bounded);
+}
+
 inline uint32_t start_of(const PrecisePlane& p, int32_t, int32_t, int32_t x, int32_t y, const Bary& b) {
     return p.start + static_cast<uint32_t>(x - b.px0) * p.gx + static_cast<uint32_t>(y - b.py0) * p.gy;
 }
@@ -407,7 +423,7 @@ void traverse(const Setup& s, const Corner corners[3], const Plane& depth, const
     if (!s.wide && s.py1 - s.py0 < kWalkRows) {
         SpanStart spans[kWalkRows];
         Walker w{&s, spans};
-        walk(w, corners, s.clipped_box);
+        find_spans(w, corners, s.clipped_box);
         hidden = run_spans<Frag, P>(spans, static_cast<int>(w.o - spans), Bary(s), depth, var, k, u, t, fragments);
     } else if (!s.wide) {
         // A tall small triangle: the walker's rows in passes of kWalkRows.

@@ -32,12 +32,73 @@
 namespace qr {
 namespace raster {
 
+// One half: with r0 the Setup, r1 its first row y0, r12 its last (y0 <=
+// y1), r2 and r3 the left and right edges' e[k] in the Setup (ex[k] 12 bytes
+// on, ey[k] 24) and r10 the next span, its spans stored and r10 advanced
+// (r0-r9 clobbered). The first row: both boundaries walked in from the box's
+// ends; then the form by the signs of the y steps, and its rows (label 49
+// the end).
+#define QR_WALK_HALF \
+        "ldr r4, [r0, #8]\n\t"  /* y0 - py0 */ \
+        "subs r4, r1, r4\n\t" \
+        "ldr r5, [r3, #24]\n\t"  /* r5 E_r at (px0, y0), r9 ey_r, r7 ex_r */ \
+        "mov r9, r5\n\t" \
+        "muls r5, r4\n\t" \
+        "ldr r6, [r3, #0]\n\t" \
+        "adds r5, r5, r6\n\t" \
+        "ldr r7, [r3, #12]\n\t" \
+        "ldr r6, [r2, #24]\n\t"  /* r4 E_l at (px0, y0), r8 ey_l, r6 ex_l */ \
+        "mov r8, r6\n\t" \
+        "muls r4, r6\n\t" \
+        "ldr r6, [r2, #0]\n\t" \
+        "adds r4, r4, r6\n\t" \
+        "ldr r6, [r2, #12]\n\t" \
+        "ldr r2, [r0, #0]\n\t"  /* r2 xl = px0, r3 xr = px1, r5 E_r there */ \
+        "ldr r3, [r0, #4]\n\t" \
+        "subs r0, r3, r2\n\t" \
+        "muls r0, r7\n\t" \
+        "adds r5, r5, r0\n\t" \
+        "cmp r4, #0\n\t"  /* the first row's ends */ \
+        "bge 2f\n\t" \
+        "1:\n\t" \
+        "adds r2, #1\n\t" \
+        "adds r4, r4, r6\n\t" \
+        "bmi 1b\n\t" \
+        "2:\n\t" \
+        "cmp r5, #0\n\t" \
+        "bge 2f\n\t" \
+        "1:\n\t" \
+        "subs r3, #1\n\t" \
+        "subs r5, r5, r7\n\t" \
+        "bmi 1b\n\t" \
+        "2:\n\t" \
+        "mov r0, r8\n\t"  /* the form: each boundary outward where its ey > 0 */ \
+        "cmp r0, #0\n\t" \
+        "bgt 30f\n\t" \
+        "mov r0, r9\n\t" \
+        "cmp r0, #0\n\t" \
+        "bgt 20f\n\t" \
+        QR_WALK_ROWS(QR_WALK_LEFT_IN, QR_WALK_RIGHT_IN) \
+        "20:\n\t" \
+        "adds r5, r5, r7\n\t" \
+        QR_WALK_ROWS(QR_WALK_LEFT_IN, QR_WALK_RIGHT_OUT) \
+        "30:\n\t" \
+        "subs r4, r4, r6\n\t" \
+        "mov r0, r9\n\t" \
+        "cmp r0, #0\n\t" \
+        "bgt 40f\n\t" \
+        QR_WALK_ROWS(QR_WALK_LEFT_OUT, QR_WALK_RIGHT_IN) \
+        "40:\n\t" \
+        "adds r5, r5, r7\n\t" \
+        QR_WALK_ROWS(QR_WALK_LEFT_OUT, QR_WALK_RIGHT_OUT) \
+        "49:\n\t" \
+        "mov r10, r0\n\t"
+
 // One form's rows after the first row's walk-in: LEFT and RIGHT step the
 // boundaries of the next row (r1 its y); a span {y, xl, xr} from r1-r3 by one
-// STM; label 49 the end.
+// STM at r0; label 49 the end.
 #define QR_WALK_ROWS(LEFT, RIGHT) \
-        "ldr r0, [sp, #0]\n\t"  /* the next span: walker->o */ \
-        "ldr r0, [r0, #4]\n\t" \
+        "mov r0, r10\n\t" \
         "1:\n\t" \
         "cmp r2, r3\n\t" \
         "bgt 2f\n\t" \
@@ -85,12 +146,43 @@ namespace raster {
         "bpl 0b\n\t" \
         "b 1b\n\t"
 
+// With r1 the top of a half and r2 its bottom (sub-pixels), r4 and r5 its
+// left and right edges' e[k] as offsets in the Setup (r11): its rows, those
+// of pixel centres strictly between (traverse.h's rows_between: the first
+// ((a - 128) >> 8) + 1 = (a + 128) >> 8, the last (b - 129) >> 8) within the
+// box's, then QR_WALK_HALF (label 48 the end).
+#define QR_WALK_BETWEEN \
+        "mov r0, r11\n\t" \
+        "adds r1, #128\n\t" \
+        "asrs r1, r1, #8\n\t" \
+        "ldr r3, [r0, #8]\n\t"  /* py0 */ \
+        "cmp r1, r3\n\t" \
+        "bge 1f\n\t" \
+        "movs r1, r3\n\t" \
+        "1:\n\t" \
+        "subs r2, #129\n\t" \
+        "asrs r2, r2, #8\n\t" \
+        "ldr r3, [r0, #12]\n\t"  /* py1 */ \
+        "cmp r2, r3\n\t" \
+        "ble 1f\n\t" \
+        "movs r2, r3\n\t" \
+        "1:\n\t" \
+        "cmp r1, r2\n\t" \
+        "ble 1f\n\t" \
+        "b 48f\n\t" \
+        "1:\n\t" \
+        "mov r12, r2\n\t" \
+        "adds r2, r0, r4\n\t" \
+        "adds r3, r0, r5\n\t" \
+        QR_WALK_HALF \
+        "48:\n\t"
+
 // Rows y0 <= y1 of a half (traverse.h's Walker::half_inside): `walker` the
 // Walker (its Setup* at 0, its next span at 4, which this advances), `el`
-// and `er` the left and right edges' e[k] in the Setup (ex[k] 12 bytes on,
-// ey[k] 24), the Setup's px0, px1, py0 at 0, 4, 8: offsets checked in
-// traverse.h.
-__attribute__((always_inline)) inline void walk_rows(void* walker, int32_t y0, int32_t y1, const int32_t* el, const int32_t* er) {
+// and `er` the left and right edges' e[k] in the Setup, the Setup's px0,
+// px1, py0, py1 at 0, 4, 8, 12: offsets checked in traverse.h.
+__attribute__((always_inline)) inline void walk_rows(void* walker, int32_t y0, int32_t y1, const int32_t* el,
+                                                     const int32_t* er) {
     register void* r0 __asm("r0") = walker;
     register int32_t r1 __asm("r1") = y0;
     register const int32_t* r2 __asm("r2") = el;
@@ -100,68 +192,138 @@ __attribute__((always_inline)) inline void walk_rows(void* walker, int32_t y0, i
         ".syntax unified\n\t"
         // r7 (the frame pointer of an unoptimised build) saved, and the walker.
         "push {r0, r7}\n\t"
-        "ldr r0, [r0, #0]\n\t"  // the Setup
-        "ldr r4, [r0, #8]\n\t"  // y0 - py0
-        "subs r4, r1, r4\n\t"
-        "ldr r5, [r3, #24]\n\t"  // r5 E_r at (px0, y0), r9 ey_r, r7 ex_r
-        "mov r9, r5\n\t"
-        "muls r5, r4\n\t"
-        "ldr r6, [r3, #0]\n\t"
-        "adds r5, r5, r6\n\t"
-        "ldr r7, [r3, #12]\n\t"
-        "ldr r6, [r2, #24]\n\t"  // r4 E_l at (px0, y0), r8 ey_l, r6 ex_l
-        "mov r8, r6\n\t"
-        "muls r4, r6\n\t"
-        "ldr r6, [r2, #0]\n\t"
-        "adds r4, r4, r6\n\t"
-        "ldr r6, [r2, #12]\n\t"
-        "ldr r2, [r0, #0]\n\t"  // r2 xl = px0, r3 xr = px1, r5 E_r there
-        "ldr r3, [r0, #4]\n\t"
-        "subs r0, r3, r2\n\t"
-        "muls r0, r7\n\t"
-        "adds r5, r5, r0\n\t"
-        "cmp r4, #0\n\t"  // the first row: both walked in from the box's ends
-        "bge 2f\n\t"
-        "1:\n\t"
-        "adds r2, #1\n\t"
-        "adds r4, r4, r6\n\t"
-        "bmi 1b\n\t"
-        "2:\n\t"
-        "cmp r5, #0\n\t"
-        "bge 2f\n\t"
-        "1:\n\t"
-        "subs r3, #1\n\t"
-        "subs r5, r5, r7\n\t"
-        "bmi 1b\n\t"
-        "2:\n\t"
-        "mov r0, r8\n\t"  // the form: each boundary outward where its ey > 0
-        "cmp r0, #0\n\t"
-        "bgt 30f\n\t"
-        "mov r0, r9\n\t"
-        "cmp r0, #0\n\t"
-        "bgt 20f\n\t"
-        QR_WALK_ROWS(QR_WALK_LEFT_IN, QR_WALK_RIGHT_IN)
-        "20:\n\t"
-        "adds r5, r5, r7\n\t"
-        QR_WALK_ROWS(QR_WALK_LEFT_IN, QR_WALK_RIGHT_OUT)
-        "30:\n\t"
-        "subs r4, r4, r6\n\t"
-        "mov r0, r9\n\t"
-        "cmp r0, #0\n\t"
-        "bgt 40f\n\t"
-        QR_WALK_ROWS(QR_WALK_LEFT_OUT, QR_WALK_RIGHT_IN)
-        "40:\n\t"
-        "adds r5, r5, r7\n\t"
-        QR_WALK_ROWS(QR_WALK_LEFT_OUT, QR_WALK_RIGHT_OUT)
-        "49:\n\t"  // the walker's next span, r7 restored
-        "pop {r1, r7}\n\t"
+        "ldr r4, [r0, #4]\n\t"
+        "mov r10, r4\n\t"
+        "ldr r0, [r0, #0]\n\t"
+        QR_WALK_HALF
+        "pop {r1, r7}\n\t"  // the walker's next span, r7 restored
         "str r0, [r1, #4]\n\t"
         ".syntax divided\n\t"  // GCC's mode for inline asm
         : "+l"(r0), "+l"(r1), "+l"(r2), "+l"(r3)
         : "r"(r12)
-        : "r4", "r5", "r6", "r8", "r9", "cc", "memory");
+        : "r4", "r5", "r6", "r8", "r9", "r10", "cc", "memory");
 }
 
+// A whole small triangle inside its box (traverse.h's walk with bounded
+// false): false, with nothing stored, if a corner lies on a row of pixel
+// centres (its rows need the full test: walk does them). Else its corners
+// ordered by y as walk orders them (the top t the first of the lowest y,
+// the bottom b the last of the highest), and its two halves: between t and
+// the middle one bounded by the edges t - 1 (left) and t (right), between the
+// middle one and b by b (left) and b - 1 (right). `corners` traverse.h's
+// Corner[3] (y at 4, 12 bytes each), kSubpixelBits 8 (checked there).
+__attribute__((always_inline)) inline bool walk_triangle(void* walker, const void* corners) {
+    register uintptr_t r0 __asm("r0") = reinterpret_cast<uintptr_t>(walker);
+    register const void* r1 __asm("r1") = corners;
+    __asm volatile(
+        ".syntax unified\n\t"
+        "push {r0, r7}\n\t"
+        "ldr r2, [r0, #4]\n\t"  // r10 the next span, r11 the Setup
+        "mov r10, r2\n\t"
+        "ldr r2, [r0, #0]\n\t"
+        "mov r11, r2\n\t"
+        "ldr r4, [r1, #4]\n\t"  // y0, y1, y2 in r4, r5, r6
+        "ldr r5, [r1, #16]\n\t"
+        "ldr r6, [r1, #28]\n\t"
+        "movs r3, #128\n\t"  // a corner on a row of centres: y = 128 modulo 256
+        "adds r0, r4, r3\n\t"
+        "lsls r0, r0, #24\n\t"
+        "beq 89f\n\t"
+        "adds r0, r5, r3\n\t"
+        "lsls r0, r0, #24\n\t"
+        "beq 89f\n\t"
+        "adds r0, r6, r3\n\t"
+        "lsls r0, r0, #24\n\t"
+        "beq 89f\n\t"
+        // The order (t, m, b): r1-r3 their y, r4, r5 the top half's left and
+        // right edges (e[k] at 20 + 4k), r6, r7 the bottom half's.
+        "cmp r5, r4\n\t"
+        "bge 60f\n\t"
+        "cmp r6, r5\n\t"  // y1 < y0
+        "blt 51f\n\t"
+        "cmp r6, r4\n\t"
+        "blt 52f\n\t"
+        "movs r1, r5\n\t"  // (1, 0, 2)
+        "movs r2, r4\n\t"
+        "movs r3, r6\n\t"
+        "movs r4, #20\n\t"
+        "movs r5, #24\n\t"
+        "movs r6, #28\n\t"
+        "movs r7, #24\n\t"
+        "b 70f\n\t"
+        "51:\n\t"  // (2, 1, 0)
+        "movs r1, r6\n\t"
+        "movs r2, r5\n\t"
+        "movs r3, r4\n\t"
+        "movs r4, #24\n\t"
+        "movs r5, #28\n\t"
+        "movs r6, #20\n\t"
+        "movs r7, #28\n\t"
+        "b 70f\n\t"
+        "52:\n\t"  // (1, 2, 0)
+        "movs r1, r5\n\t"
+        "movs r2, r6\n\t"
+        "movs r3, r4\n\t"
+        "movs r4, #20\n\t"
+        "movs r5, #24\n\t"
+        "movs r6, #20\n\t"
+        "movs r7, #28\n\t"
+        "b 70f\n\t"
+        "89:\n\t"  // (in reach of the tests above)
+        "b 90f\n\t"
+        "60:\n\t"  // y1 >= y0
+        "cmp r6, r4\n\t"
+        "blt 61f\n\t"
+        "cmp r6, r5\n\t"
+        "blt 62f\n\t"
+        "movs r1, r4\n\t"  // (0, 1, 2)
+        "movs r2, r5\n\t"
+        "movs r3, r6\n\t"
+        "movs r4, #28\n\t"
+        "movs r5, #20\n\t"
+        "movs r6, #28\n\t"
+        "movs r7, #24\n\t"
+        "b 70f\n\t"
+        "61:\n\t"  // (2, 0, 1)
+        "movs r1, r6\n\t"
+        "movs r2, r4\n\t"
+        "movs r3, r5\n\t"
+        "movs r4, #24\n\t"
+        "movs r5, #28\n\t"
+        "movs r6, #24\n\t"
+        "movs r7, #20\n\t"
+        "b 70f\n\t"
+        "62:\n\t"  // (0, 2, 1)
+        "movs r1, r4\n\t"
+        "movs r2, r6\n\t"
+        "movs r3, r5\n\t"
+        "movs r4, #28\n\t"
+        "movs r5, #20\n\t"
+        "movs r6, #24\n\t"
+        "movs r7, #20\n\t"
+        "70:\n\t"
+        "push {r2, r3, r6, r7}\n\t"  // the bottom half's
+        QR_WALK_BETWEEN
+        "pop {r1, r2, r4, r5}\n\t"
+        QR_WALK_BETWEEN
+        "pop {r1, r7}\n\t"  // the walker's next span, r7 restored
+        "mov r0, r10\n\t"
+        "str r0, [r1, #4]\n\t"
+        "movs r0, #1\n\t"
+        "b 99f\n\t"
+        "90:\n\t"
+        "pop {r0, r7}\n\t"
+        "movs r0, #0\n\t"
+        "99:\n\t"
+        ".syntax divided\n\t"
+        : "+l"(r0), "+l"(r1)
+        :
+        : "r2", "r3", "r4", "r5", "r6", "r8", "r9", "r10", "r11", "r12", "cc", "memory");
+    return r0 != 0;
+}
+
+#undef QR_WALK_HALF
+#undef QR_WALK_BETWEEN
 #undef QR_WALK_ROWS
 #undef QR_WALK_LEFT_IN
 #undef QR_WALK_LEFT_OUT
