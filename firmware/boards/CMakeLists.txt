@@ -248,6 +248,16 @@ if(QR_BOARD STREQUAL "mps2-an385")
               -kernel $<TARGET_FILE:qraster_mps2_span_test>)
     set_tests_properties(firmware.mps2.${cpu}.level_span PROPERTIES TIMEOUT 60 LABELS firmware
       PASS_REGULAR_EXPRESSION "level_spans: 1500 triangles, [0-9]+ spans, [0-9]+ pixels, [0-9]+ hidden. shaded below 0 [0-9/]+, above 255 [0-9/]+: all equal")
+    # (c) The M0's assembly span walker (firmware/src/walk_armv6m.h) against
+    # the C++ walker and the full test, on random small triangles.
+    qr_firmware(qraster_mps2_walk_test ${ld} mps2-an385/walk_test.cpp)
+    target_include_directories(qraster_mps2_walk_test PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+    target_link_libraries(qraster_mps2_walk_test PRIVATE qraster_core)
+    add_test(NAME firmware.mps2.${cpu}.walk
+      COMMAND ${QR_QEMU_ARM} -M mps2-an385 -nographic -monitor none -semihosting-config enable=on,target=native
+              -kernel $<TARGET_FILE:qraster_mps2_walk_test>)
+    set_tests_properties(firmware.mps2.${cpu}.walk PROPERTIES TIMEOUT 60 LABELS firmware
+      PASS_REGULAR_EXPRESSION "walk: [0-9]+ triangles [(][0-9]+ whole, [0-9]+ with vertex rows, [0-9]+ clipped[)], [0-9]+ spans. halves in/in [0-9]+, in/out [0-9]+, out/in [0-9]+, out/out [0-9]+, one row [0-9]+, more [0-9]+: all equal")
   endif()
 elseif(QR_BOARD STREQUAL "lm3s6965evb")
   # --- EK-LM3S6965: the OLED --------------------------------------------------

@@ -400,16 +400,26 @@ inline void walk(W& w, const Corner c[3], bool bounded) {
     if (on(vrow[b]) && vrow[b] != vrow[m] && vrow[b] != vrow[t]) w.vertex_row(vrow[b]);
 }
 
+#if defined(QR_WALK_ARMV6M)
+// walk out of line: the triangles walk_triangle leaves (clipped or with vertex rows).
+__attribute__((noinline)) inline void walk_cold(Walker& w, const Corner c[3], bool bounded) { walk(w, c, bounded); }
+#endif
+
 // The spans of a small triangle (what traverse stores): walk; on ARMv6-M a
 // triangle inside its box and without vertex rows (all but 1 in 85 of the
 // bunny's) whole in walk_armv6m.h.
+#if defined(QR_WALK_ARMV6M)
+__attribute__((always_inline))
+#endif
 inline void find_spans(Walker& w, const Corner c[3], bool bounded) {
 #if defined(QR_WALK_ARMV6M)
     static_assert(sizeof(Corner) == 12 && offsetof(Corner, y) == 4 && kSubpixelBits == 8,
                   "Corner and the sub-pixels as walk_triangle reads them");
     if (!bounded && walk_triangle(&w, c)) return;
-#endif
+    walk_cold(w, c, bounded);
+#else
     walk(w, c, bounded);
+#endif
 }
 
 inline uint32_t start_of(const PrecisePlane& p, int32_t, int32_t, int32_t x, int32_t y, const Bary& b) {

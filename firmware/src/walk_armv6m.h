@@ -34,11 +34,11 @@ namespace raster {
 
 // One half: with r0 the Setup, r1 its first row y0, r12 its last (y0 <=
 // y1), r2 and r3 the left and right edges' e[k] in the Setup (ex[k] 12 bytes
-// on, ey[k] 24) and r10 the next span, its spans stored and r10 advanced
-// (r0-r9 clobbered). The first row: both boundaries walked in from the box's
+// on, ey[k] 24) and the next span at [sp + O], its spans stored and that
+// advanced (r0-r9 clobbered). The first row: both boundaries walked in from the box's
 // ends; then the form by the signs of the y steps, and its rows (label 49
 // the end).
-#define QR_WALK_HALF \
+#define QR_WALK_HALF(O) \
         "ldr r4, [r0, #8]\n\t"  /* y0 - py0 */ \
         "subs r4, r1, r4\n\t" \
         "ldr r5, [r3, #24]\n\t"  /* r5 E_r at (px0, y0), r9 ey_r, r7 ex_r */ \
@@ -78,27 +78,27 @@ namespace raster {
         "mov r0, r9\n\t" \
         "cmp r0, #0\n\t" \
         "bgt 20f\n\t" \
-        QR_WALK_ROWS(QR_WALK_LEFT_IN, QR_WALK_RIGHT_IN) \
+        QR_WALK_ROWS(O, QR_WALK_LEFT_IN, QR_WALK_RIGHT_IN) \
         "20:\n\t" \
         "adds r5, r5, r7\n\t" \
-        QR_WALK_ROWS(QR_WALK_LEFT_IN, QR_WALK_RIGHT_OUT) \
+        QR_WALK_ROWS(O, QR_WALK_LEFT_IN, QR_WALK_RIGHT_OUT) \
         "30:\n\t" \
         "subs r4, r4, r6\n\t" \
         "mov r0, r9\n\t" \
         "cmp r0, #0\n\t" \
         "bgt 40f\n\t" \
-        QR_WALK_ROWS(QR_WALK_LEFT_OUT, QR_WALK_RIGHT_IN) \
+        QR_WALK_ROWS(O, QR_WALK_LEFT_OUT, QR_WALK_RIGHT_IN) \
         "40:\n\t" \
         "adds r5, r5, r7\n\t" \
-        QR_WALK_ROWS(QR_WALK_LEFT_OUT, QR_WALK_RIGHT_OUT) \
+        QR_WALK_ROWS(O, QR_WALK_LEFT_OUT, QR_WALK_RIGHT_OUT) \
         "49:\n\t" \
-        "mov r10, r0\n\t"
+        "str r0, [sp, #" O "]\n\t"
 
 // One form's rows after the first row's walk-in: LEFT and RIGHT step the
 // boundaries of the next row (r1 its y); a span {y, xl, xr} from r1-r3 by one
-// STM at r0; label 49 the end.
-#define QR_WALK_ROWS(LEFT, RIGHT) \
-        "mov r0, r10\n\t" \
+// STM at r0 (from [sp + O]); label 49 the end.
+#define QR_WALK_ROWS(O, LEFT, RIGHT) \
+        "ldr r0, [sp, #" O "]\n\t" \
         "1:\n\t" \
         "cmp r2, r3\n\t" \
         "bgt 2f\n\t" \
@@ -147,12 +147,12 @@ namespace raster {
         "b 1b\n\t"
 
 // With r1 the top of a half and r2 its bottom (sub-pixels), r4 and r5 its
-// left and right edges' e[k] as offsets in the Setup (r11): its rows, those
+// left and right edges' e[k] as offsets in the Setup (at [sp + S]): its rows, those
 // of pixel centres strictly between (traverse.h's rows_between: the first
 // ((a - 128) >> 8) + 1 = (a + 128) >> 8, the last (b - 129) >> 8) within the
 // box's, then QR_WALK_HALF (label 48 the end).
-#define QR_WALK_BETWEEN \
-        "mov r0, r11\n\t" \
+#define QR_WALK_BETWEEN(O, S) \
+        "ldr r0, [sp, #" S "]\n\t" \
         "adds r1, #128\n\t" \
         "asrs r1, r1, #8\n\t" \
         "ldr r3, [r0, #8]\n\t"  /* py0 */ \
@@ -174,7 +174,7 @@ namespace raster {
         "mov r12, r2\n\t" \
         "adds r2, r0, r4\n\t" \
         "adds r3, r0, r5\n\t" \
-        QR_WALK_HALF \
+        QR_WALK_HALF(O) \
         "48:\n\t"
 
 // Rows y0 <= y1 of a half (traverse.h's Walker::half_inside): `walker` the
@@ -190,18 +190,19 @@ __attribute__((always_inline)) inline void walk_rows(void* walker, int32_t y0, i
     register int32_t r12 __asm("r12") = y1;
     __asm volatile(
         ".syntax unified\n\t"
-        // r7 (the frame pointer of an unoptimised build) saved, and the walker.
-        "push {r0, r7}\n\t"
+        // r7 (the frame pointer of an unoptimised build) saved, the walker,
+        // and [sp] its next span.
         "ldr r4, [r0, #4]\n\t"
-        "mov r10, r4\n\t"
+        "push {r0, r7}\n\t"
+        "push {r4}\n\t"
         "ldr r0, [r0, #0]\n\t"
-        QR_WALK_HALF
-        "pop {r1, r7}\n\t"  // the walker's next span, r7 restored
+        QR_WALK_HALF("0")
+        "pop {r0, r1, r7}\n\t"  // the walker's next span, r7 restored
         "str r0, [r1, #4]\n\t"
         ".syntax divided\n\t"  // GCC's mode for inline asm
         : "+l"(r0), "+l"(r1), "+l"(r2), "+l"(r3)
         : "r"(r12)
-        : "r4", "r5", "r6", "r8", "r9", "r10", "cc", "memory");
+        : "r4", "r5", "r6", "r8", "r9", "cc", "memory");
 }
 
 // A whole small triangle inside its box (traverse.h's walk with bounded
@@ -212,16 +213,18 @@ __attribute__((always_inline)) inline void walk_rows(void* walker, int32_t y0, i
 // the middle one bounded by the edges t - 1 (left) and t (right), between the
 // middle one and b by b (left) and b - 1 (right). `corners` traverse.h's
 // Corner[3] (y at 4, 12 bytes each), kSubpixelBits 8 (checked there).
-__attribute__((always_inline)) inline bool walk_triangle(void* walker, const void* corners) {
-    register uintptr_t r0 __asm("r0") = reinterpret_cast<uintptr_t>(walker);
-    register const void* r1 __asm("r1") = corners;
+// A function of its own (one copy for every fragment program's traverse),
+// called as AAPCS has it: r4-r7 and the two high registers saved here.
+__attribute__((naked, noinline)) inline uint32_t walk_triangle([[maybe_unused]] void* walker, [[maybe_unused]] const void* corners) {
     __asm volatile(
         ".syntax unified\n\t"
-        "push {r0, r7}\n\t"
-        "ldr r2, [r0, #4]\n\t"  // r10 the next span, r11 the Setup
-        "mov r10, r2\n\t"
-        "ldr r2, [r0, #0]\n\t"
-        "mov r11, r2\n\t"
+        "push {r4, r5, r6, r7, lr}\n\t"
+        "mov r4, r8\n\t"
+        "mov r5, r9\n\t"
+        "push {r4, r5}\n\t"
+        "ldr r2, [r0, #4]\n\t"  // [sp] the walker, [sp + 4] its next span, [sp + 8] the Setup
+        "ldr r3, [r0, #0]\n\t"
+        "push {r0, r2, r3}\n\t"
         "ldr r4, [r1, #4]\n\t"  // y0, y1, y2 in r4, r5, r6
         "ldr r5, [r1, #16]\n\t"
         "ldr r6, [r1, #28]\n\t"
@@ -269,8 +272,10 @@ __attribute__((always_inline)) inline bool walk_triangle(void* walker, const voi
         "movs r6, #20\n\t"
         "movs r7, #28\n\t"
         "b 70f\n\t"
-        "89:\n\t"  // (in reach of the tests above)
-        "b 90f\n\t"
+        "89:\n\t"  // vertex rows: false (in reach of the tests above)
+        "add sp, #12\n\t"
+        "movs r0, #0\n\t"
+        "b 99f\n\t"
         "60:\n\t"  // y1 >= y0
         "cmp r6, r4\n\t"
         "blt 61f\n\t"
@@ -303,23 +308,18 @@ __attribute__((always_inline)) inline bool walk_triangle(void* walker, const voi
         "movs r7, #20\n\t"
         "70:\n\t"
         "push {r2, r3, r6, r7}\n\t"  // the bottom half's
-        QR_WALK_BETWEEN
+        QR_WALK_BETWEEN("20", "24")
         "pop {r1, r2, r4, r5}\n\t"
-        QR_WALK_BETWEEN
-        "pop {r1, r7}\n\t"  // the walker's next span, r7 restored
-        "mov r0, r10\n\t"
-        "str r0, [r1, #4]\n\t"
+        QR_WALK_BETWEEN("4", "8")
+        "pop {r1, r2, r3}\n\t"  // the walker's next span
+        "str r2, [r1, #4]\n\t"
         "movs r0, #1\n\t"
-        "b 99f\n\t"
-        "90:\n\t"
-        "pop {r0, r7}\n\t"
-        "movs r0, #0\n\t"
         "99:\n\t"
-        ".syntax divided\n\t"
-        : "+l"(r0), "+l"(r1)
-        :
-        : "r2", "r3", "r4", "r5", "r6", "r8", "r9", "r10", "r11", "r12", "cc", "memory");
-    return r0 != 0;
+        "pop {r4, r5}\n\t"
+        "mov r8, r4\n\t"
+        "mov r9, r5\n\t"
+        "pop {r4, r5, r6, r7, pc}\n\t"
+        ".syntax divided\n\t");
 }
 
 #undef QR_WALK_HALF
