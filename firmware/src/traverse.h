@@ -243,7 +243,10 @@ inline bool full_span(const Setup& s, const int32_t r[3], int32_t& xl_out, int32
 // followed, get the full test.
 struct Walker {
     const Setup* setup;
-    SpanStart* o;  // the next span
+    // The next span: a pointer, not a count (the count back from a pointer
+    // divided by 12 at every half: M3 half_inside 283 k -> 263 k instructions
+    // in the gouraud frame of pose 0, mcu-profile).
+    SpanStart* o;
 
     void vertex_row(int y) {
         const Setup& s = *setup;
@@ -319,18 +322,17 @@ struct Walker {
         }
         this->o = o;
     }
-#if defined(QR_WALK_ARMV6M)
-    __attribute__((always_inline))
-#endif
     void half_inside(int y0, int y1, int el, int er) {
 #if defined(QR_WALK_ARMV6M)
         const Setup& s = *setup;
         // On ARMv6-M in walk_armv6m.h (the C++ below is its reference in
         // firmware.mps2.m0.walk).
-        static_assert(sizeof(void*) == 4 && offsetof(Walker, o) == 4, "Walker as walk_rows reads it");
+        static_assert(sizeof(void*) == 4 && offsetof(Walker, setup) == 0 && offsetof(Walker, o) == 4,
+                      "Walker as walk_rows and walk_triangle read it");
         static_assert(offsetof(Setup, px0) == 0 && offsetof(Setup, px1) == 4 && offsetof(Setup, py0) == 8 &&
                           offsetof(Setup, py1) == 12 && offsetof(Setup, e) == 20 &&
-                          offsetof(Setup, ex) == offsetof(Setup, e) + 12 && offsetof(Setup, ey) == offsetof(Setup, e) + 24,
+                          offsetof(Setup, ex) == offsetof(Setup, e) + 12 &&
+                          offsetof(Setup, ey) == offsetof(Setup, e) + 24,
                       "Setup as walk_rows and walk_triangle read it");
         if (y0 <= y1) walk_rows(this, y0, y1, &s.e[el], &s.e[er]);
 #else
@@ -400,26 +402,16 @@ inline void walk(W& w, const Corner c[3], bool bounded) {
     if (on(vrow[b]) && vrow[b] != vrow[m] && vrow[b] != vrow[t]) w.vertex_row(vrow[b]);
 }
 
-#if defined(QR_WALK_ARMV6M)
-// walk out of line: the triangles walk_triangle leaves (clipped or with vertex rows).
-__attribute__((noinline)) inline void walk_cold(Walker& w, const Corner c[3], bool bounded) { walk(w, c, bounded); }
-#endif
-
 // The spans of a small triangle (what traverse stores): walk; on ARMv6-M a
-// triangle inside its box and without vertex rows (all but 1 in 85 of the
-// bunny's) whole in walk_armv6m.h.
-#if defined(QR_WALK_ARMV6M)
-__attribute__((always_inline))
-#endif
+// triangle inside its box and without vertex rows (1544 of the 1557 walked
+// in the gouraud frame of pose 0) whole in walk_armv6m.h.
 inline void find_spans(Walker& w, const Corner c[3], bool bounded) {
 #if defined(QR_WALK_ARMV6M)
     static_assert(sizeof(Corner) == 12 && offsetof(Corner, y) == 4 && kSubpixelBits == 8,
                   "Corner and the sub-pixels as walk_triangle reads them");
     if (!bounded && walk_triangle(&w, c)) return;
-    walk_cold(w, c, bounded);
-#else
-    walk(w, c, bounded);
 #endif
+    walk(w, c, bounded);
 }
 
 inline uint32_t start_of(const PrecisePlane& p, int32_t, int32_t, int32_t x, int32_t y, const Bary& b) {

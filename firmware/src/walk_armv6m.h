@@ -1,28 +1,37 @@
-// Stage 4's span walker on ARMv6-M: the rows between two vertex rows of a
-// small triangle whose box holds it (traverse.h's Walker::half_monotone, all
-// four of its forms), each row's span found by stepping the two bounding
-// edges' functions.
+// Stage 4's span walker on ARMv6-M: a small triangle whose box holds it,
+// ordered by y and its two halves walked as traverse.h's walk does
+// (walk_triangle), and the rows between two vertex rows for walk itself
+// (walk_rows: Walker::half_monotone, all four of its forms), each row's span
+// found by stepping the two bounding edges' functions.
 //
-// The same steps as half_monotone, so the same spans: both boundaries walked
-// in from the box's ends on the first row (the left one while E_l < 0, the
-// right one while E_r < 0), then on every later row each edge's function
-// moved down by its ey and its boundary stepped in its one direction (the
-// left one leftwards while E_l - ex_l >= 0 when ey_l > 0, else rightwards
-// while E_l < 0; the right one likewise), a span stored where xl <= xr. The
-// tests are the signs of the stepped values, as GCC compiles the C++ (which
-// relies on them fitting int32, setup.h's small-triangle bound). For the
-// outward forms the register holds E_l - ex_l (E_r + ex_r), the value tested,
-// so a step is two instructions and a branch either way. What differs from
-// the C++ is where the values live: the bunny's halves are short (2.5 rows
-// on average, about 3.5 steps to walk in on the first), so the cost is in
-// the setup of each half, and GCC's code for it saved and restored all four
-// high registers, kept the steps and the row count on the stack and moved
-// them through the high registers in the row loop: 163 instructions a half
-// (mcu-profile, mps2-m0 build, pose 0, gouraud: 3114 halves, 509 k
-// instructions; the M3's C++ takes 91). Here the span's row, ends and the
-// two edge functions and x steps stay in r0-r7, the two y steps in r8, r9,
-// the last row in r12, and a span is stored by one STM.
-// firmware.mps2.m0.walk checks it on the device against the C++.
+// The same steps as walk and half_monotone, so the same spans: both
+// boundaries walked in from the box's ends on the first row (the left one
+// while E_l < 0, the right one while E_r < 0), then on every later row each
+// edge's function moved down by its ey and its boundary stepped in its one
+// direction (the left one leftwards while E_l - ex_l >= 0 when ey_l > 0,
+// else rightwards while E_l < 0; the right one likewise), a span stored where
+// xl <= xr. The tests are the signs of the stepped values, as GCC compiles
+// the C++ (which relies on them fitting int32, setup.h's small-triangle
+// bound). For the outward forms the register holds E_l - ex_l (E_r + ex_r),
+// the value tested, so a step is two instructions and a branch either way.
+//
+// What differs from the C++ is where the values live. The bunny's halves
+// are short (2.5 rows on average, about 4.5 steps to walk in on the first),
+// so the cost is in the setup of each half and of the triangle, and GCC's
+// code for the Cortex-M0 saved and restored all four high registers in both
+// walk and half_inside, kept the order, the steps and the row count on the
+// stack and moved them through the high registers in the row loop: 163
+// instructions a half and 112 a triangle besides (mcu-profile, mps2-m0
+// build, the gouraud frame of pose 0: 3114 halves, 1557 triangles, 509 k +
+// 174 k instructions; the M3's C++ takes 91 and 88). Here the span's row, its
+// ends, the two edge functions and their x steps stay in r0-r7, the two y
+// steps in r8, r9, the last row in r12, a span is stored by one STM, and the
+// order is six fixed cases of three comparisons: 221 instructions a
+// triangle, 344 k for the frame (4.715 M to 4.407 M instructions; the M3's
+// walker takes 400 k). walk_triangle is a function of its own, not inlined
+// into each fragment program's traverse: inlined it took 30 k instructions
+// off that frame at one step of this work, for 15 KB more code.
+// firmware.mps2.m0.walk checks both on the device against the C++.
 #pragma once
 #include <stdint.h>
 
@@ -35,9 +44,9 @@ namespace raster {
 // One half: with r0 the Setup, r1 its first row y0, r12 its last (y0 <=
 // y1), r2 and r3 the left and right edges' e[k] in the Setup (ex[k] 12 bytes
 // on, ey[k] 24) and the next span at [sp + O], its spans stored and that
-// advanced (r0-r9 clobbered). The first row: both boundaries walked in from the box's
-// ends; then the form by the signs of the y steps, and its rows (label 49
-// the end).
+// advanced (r0-r9 clobbered). The first row: both boundaries walked in from
+// the box's ends; then the form by the signs of the y steps, and its rows
+// (label 49 the end).
 #define QR_WALK_HALF(O) \
         "ldr r4, [r0, #8]\n\t"  /* y0 - py0 */ \
         "subs r4, r1, r4\n\t" \
@@ -181,8 +190,7 @@ namespace raster {
 // Walker (its Setup* at 0, its next span at 4, which this advances), `el`
 // and `er` the left and right edges' e[k] in the Setup, the Setup's px0,
 // px1, py0, py1 at 0, 4, 8, 12: offsets checked in traverse.h.
-__attribute__((always_inline)) inline void walk_rows(void* walker, int32_t y0, int32_t y1, const int32_t* el,
-                                                     const int32_t* er) {
+inline void walk_rows(void* walker, int32_t y0, int32_t y1, const int32_t* el, const int32_t* er) {
     register void* r0 __asm("r0") = walker;
     register int32_t r1 __asm("r1") = y0;
     register const int32_t* r2 __asm("r2") = el;
@@ -213,9 +221,11 @@ __attribute__((always_inline)) inline void walk_rows(void* walker, int32_t y0, i
 // the middle one bounded by the edges t - 1 (left) and t (right), between the
 // middle one and b by b (left) and b - 1 (right). `corners` traverse.h's
 // Corner[3] (y at 4, 12 bytes each), kSubpixelBits 8 (checked there).
-// A function of its own (one copy for every fragment program's traverse),
-// called as AAPCS has it: r4-r7 and the two high registers saved here.
-__attribute__((naked, noinline)) inline uint32_t walk_triangle([[maybe_unused]] void* walker, [[maybe_unused]] const void* corners) {
+// A function of its own (one copy, shared by every fragment program's
+// traverse), called as AAPCS has it: r4-r7 and the two high registers saved
+// here; 1 in r0 when the spans are stored, 0 when not.
+__attribute__((naked, noinline)) inline uint32_t walk_triangle([[maybe_unused]] void* walker,
+                                                               [[maybe_unused]] const void* corners) {
     __asm volatile(
         ".syntax unified\n\t"
         "push {r4, r5, r6, r7, lr}\n\t"
