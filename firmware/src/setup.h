@@ -53,7 +53,6 @@ struct Plane {
 
 struct Setup {
     int px0, px1, py0, py1;  // pixels, clipped to the target
-    int row_first, row_last; // the box's rows before the target's clip (clip_rows)
     bool wide;               // int64 edge functions
     bool clipped_box;        // the box was cut by the target's edges
     // Edge k runs from vertex k to vertex k+1; E >= 0 inside (after the bias).
@@ -68,6 +67,7 @@ struct Setup {
     int a_exp;
     int64_t area2;
     int32_t x0, y0;  // vertex 0, sub-pixels
+    int row_first, row_last;  // the box's rows before the target's clip (clip_rows)
 };
 
 // An attribute for a fragment program that needs its values to full 32-bit
