@@ -183,7 +183,8 @@ struct FrameJob {
         }
         t.clipped = false;
         t.face = face;
-        draw(s, c, t, keep);
+        if (keep) draw_to_keep(s, c, t, keep);
+        else draw<false>(s, c, t, nullptr);
     }
 
     // The triangles [first, first + count) of the mesh: those facing away
@@ -235,28 +236,33 @@ struct FrameJob {
         if (tag(k) == id) slot(k) = s;
     }
 
-    // keep: the entry to copy it all to as well (null: none).
+    // The setup and corners copied to the entry, the rest made there (the
+    // whole frame's code, without an entry, as it was).
+    __attribute__((noinline)) void draw_to_keep(const raster::Setup& s, const raster::Corner c[3], const TriangleIn& t,
+                                                Kept<Shader>* keep) {
+        keep->s = s;
+        for (int k = 0; k < 3; ++k) keep->c[k] = c[k];
+        draw<true>(keep->s, keep->c, t, keep);
+    }
+
+    // kKeep: s and c are keep's, and the rest goes there too.
+    template <bool kKeep>
     void draw(const raster::Setup& s, const raster::Corner c[3], const TriangleIn& t, Kept<Shader>* keep) {
         Corners corners;
-        typename Shader::Triangle tri;
+        typename Shader::Triangle local;
+        typename Shader::Triangle& tri = kKeep ? keep->tri : local;
         const int variant = tri.setup(u, t, corners);
         count_variant(variant);
         constexpr uint32_t kHalfDepth = 1u << (raster::kDepthStep - 1);
         const int32_t z[3][1] = {{static_cast<int32_t>((c[0].depth << raster::kDepthStep) + kHalfDepth)},
                                  {static_cast<int32_t>((c[1].depth << raster::kDepthStep) + kHalfDepth)},
                                  {static_cast<int32_t>((c[2].depth << raster::kDepthStep) + kHalfDepth)}};
-        raster::Plane depth;
+        raster::Plane depth_plane;
+        raster::Plane& depth = kKeep ? keep->depth : depth_plane;
         const int32_t* zc[3] = {z[0], z[1], z[2]};
         raster::make_planes<1>(s, zc, 0, &depth);
-        if (keep) store_kept(*keep, s, c, depth, tri, variant);
-        dispatch(s, c, depth, corners, tri, variant, Int<0>(), keep);
-    }
-
-    __attribute__((noinline)) void store_kept(Kept<Shader>& k, const raster::Setup& s, const raster::Corner c[3],
-                                              const raster::Plane& depth, const typename Shader::Triangle& tri, int variant) {
-        k.tag = keep_tag, k.variant = variant;
-        k.s = s, k.depth = depth, k.tri = tri;
-        for (int j = 0; j < 3; ++j) k.c[j] = c[j];
+        if constexpr (kKeep) keep->tag = keep_tag, keep->variant = variant;
+        dispatch<kKeep>(s, c, depth, corners, tri, variant, Int<0>(), keep);
     }
 
     // The ring's next entry for the triangle being drawn, emptied (kept.h).
@@ -305,24 +311,24 @@ struct FrameJob {
         }
     }
 
-    template <int V>
+    template <bool kKeep, int V>
     void dispatch(const raster::Setup& s, const raster::Corner* c, const raster::Plane& depth, const Corners& corners,
                   const typename Shader::Triangle& tri, int variant, Int<V>, Kept<Shader>* keep) {
         if constexpr (V < Shader::kVariants) {
-            if (variant != V) return dispatch(s, c, depth, corners, tri, variant, Int<V + 1>(), keep);
+            if (variant != V) return dispatch<kKeep>(s, c, depth, corners, tri, variant, Int<V + 1>(), keep);
             using F = typename Shader::template Frag<V>;
             static_assert(F::kVaryings <= Kept<Shader>::kPlanes, "Kept holds the most planes of a program");
             if constexpr (F::kPrecise) {
-                raster::PrecisePlane planes[F::kVaryings > 0 ? F::kVaryings : 1];
+                raster::PrecisePlane local[F::kVaryings > 0 ? F::kVaryings : 1];
+                raster::PrecisePlane* const planes = kKeep ? keep->v.precise : local;
                 for (int j = 0; j < F::kVaryings; ++j)
                     planes[j] = raster::make_precise_plane(s, corners.v[0][j], corners.v[1][j], corners.v[2][j]);
-                if (keep) __builtin_memcpy(keep->v.precise, planes, sizeof planes);
                 QR_PROFILE(kStagePixel);
                 raster::traverse<F>(s, c, depth, planes, const_of<V>(tri), u, target, st);
             } else {
-                raster::Plane planes[F::kVaryings > 0 ? F::kVaryings : 1];
+                raster::Plane local[F::kVaryings > 0 ? F::kVaryings : 1];
+                raster::Plane* const planes = kKeep ? keep->v.plane : local;
                 plane_groups<F>(s, corners, planes, Int<0>());
-                if (keep) __builtin_memcpy(keep->v.plane, planes, sizeof planes);
                 QR_PROFILE(kStagePixel);
                 raster::traverse<F>(s, c, depth, planes, const_of<V>(tri), u, target, st);
             }
@@ -414,7 +420,7 @@ struct FrameJob {
             t.clipped = true;
             t.data[0] = t.data[1] = t.data[2] = nullptr;
             t.face = nullptr;
-            draw(s, c, t, nullptr);
+            draw<false>(s, c, t, nullptr);
         }
     }
 };
