@@ -5,19 +5,22 @@
 # 8 rows: one colour strip and a depth strip of 240x240 RGB565 in 7.5 KB.
 set(QR_DEFAULT_STRIP_ROWS 8)
 # The micro:bit's vertex cache (also built for mps2 as qraster_mps2_microbit):
-# with 8-row strips and the 6.4 KB the core's stack needs, 16 records leave
-# 564 B of the 16 KB beyond the stack's high-water mark (docs/firmware.md).
+# with 8-row strips, the clusters below and the 5.3 KB the core's stack
+# needs, 16 records leave 388 B of the 16 KB (docs/firmware.md).
 set(QR_DEFAULT_MICROBIT_CACHE_SLOTS 16)
-# Its scene's clusters: 16 triangles (scene_to_c --cluster-triangles), not
-# config.h's 32. With 16 records a cluster's vertices stay in the cache while
-# its triangles are drawn: the same strips and cache on mps2
-# (qraster_mps2_microbit), pose 0 diffuse / gouraud / phong, M0: 15.70 /
-# 16.43 / 19.96 M instructions with 32, 14.92 / 15.68 / 19.18 M with 16,
-# 14.13 / 14.86 / 18.40 M with 8, 16.43 / 17.10 / 20.68 M with 64 (M3: 8.14 / 8.61 / 10.87, 7.75 / 8.23 /
-# 10.47, 7.39 / 7.87 / 10.12 M). 8 needs 460 clusters' rows, 1.4 KB more than
-# 32 and beyond the 16 KB; 16 needs 460 B more. (mcu-profile of each build
-# at aab6382's core, clears included.) The whole frame is fastest with 32.
-set(QR_DEFAULT_MICROBIT_CLUSTER_TRIANGLES 16)
+# Its scene's clusters: 8 triangles (scene_to_c --cluster-triangles), not
+# config.h's 32. Smaller clusters' rows bound their triangles more tightly,
+# so a strip visits fewer triangles it does not reach, and a cluster's
+# vertices stay in the 16 records while its triangles are drawn. Measured
+# on the micro:bit (report.txt, pose 0, diffuse / gouraud / phong, M0):
+# 12.293 / 12.576 / 16.212 M instructions with 16, 11.768 / 12.054 / 15.687 M
+# with 8, whose 460 clusters' rows take 920 B more of bss (10,720 B): the
+# stack reserve (firmware/boards/CMakeLists.txt) is then 5,664 B, 388 B
+# above the stack's high-water mark. (An earlier sweep, on the core of
+# aab6382 with qraster_mps2_microbit: 15.70 / 16.43 / 19.96 M with 32, 14.92
+# / 15.68 / 19.18 M with 16, 14.13 / 14.86 / 18.40 M with 8, 16.43 / 17.10 /
+# 20.68 M with 64.) The whole frame is fastest with 32.
+set(QR_DEFAULT_MICROBIT_CLUSTER_TRIANGLES 8)
 # lm3s: 4 strips of 16 rows; two colour strips (GRAY4, a byte a pixel) and a
 # depth strip are 8 KB; with 64 records the frame costs 1.27x the whole frame
 # (docs/firmware.md, "The OLED").
