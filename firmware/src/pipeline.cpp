@@ -457,14 +457,16 @@ void render_with(const FixedScene& scene, FrameState& fs, Target& t, Workspace& 
         f.triangles_before = triangles_before;
         triangles_before += mesh.triangle_count;
         int16_t* rows = fs.rows() + 2 * os.first_row_entry;
+        // The triangles of the clusters whose rows the strip misses are
+        // skipped: those of the mesh it does not look at (a local count: the
+        // cluster test is the loop a strip runs most).
+        uint32_t looked = 0;
         for (uint16_t k = 0; k < os.clusters; ++k) {
+            const int first_row = rows[2 * k] & kRowMask, last_row = rows[2 * k + 1];
+            if (first_row >= hi || last_row < lo || first_row > last_row) continue;  // the strip misses the cluster's rows
             const uint32_t first = mesh.clusters ? mesh.clusters[k].first : 0;
             const uint32_t count = mesh.clusters ? mesh.clusters[k].count : mesh.triangle_count;
-            const int first_row = rows[2 * k] & kRowMask, last_row = rows[2 * k + 1];
-            if (first_row >= hi || last_row < lo || first_row > last_row) {  // the strip misses the cluster's rows
-                st.skipped += count;
-                continue;
-            }
+            looked += count;
             if (rows[2 * k] & kFacingAway) {
                 st.culled += count;
                 continue;
@@ -486,6 +488,7 @@ void render_with(const FixedScene& scene, FrameState& fs, Target& t, Workspace& 
             if (f.track_rows && f.y_bounds && !(rows[2 * k] & kRowsKept)) tighten_rows(rows + 2 * k, f.y_lo, f.y_hi);
             if (tri_rows) rows[2 * k] = static_cast<int16_t>(rows[2 * k] | kRowsKept);
         }
+        st.skipped += mesh.triangle_count - looked;
     }
 }
 
