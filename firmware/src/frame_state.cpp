@@ -21,9 +21,22 @@ void sphere_rows(const vertex::View& v, Vec3i c, int32_t r, int16_t out[2]) {
     // of the numerator choosing the denominator; as Q16 tangents, clamped
     // far beyond any screen.
     const int64_t top = c.y + rr, bottom = c.y - rr;
+    // y 2^16 / d (d > 0), clamped. A 64-bit division is a libgcc call of ~250
+    // instructions on ARMv6-M, two a cluster (0.3 M of the micro:bit's
+    // frame), so where y and d cut to y's top 15 bits leave d 14 bits or more
+    // (|tangent| <= 2) one 32-bit division: relative error below 2^-13, so
+    // under f |tangent| 2^-13 <= 1024 * 2^-13 = 1/8 pixel, inside the 2 rows
+    // of margin below. Else (a tangent past 2, or d below 2^14) exact.
     auto tangent = [](int64_t y, int64_t d) {
-        const int64_t t = (y * 65536) / d;  // |y| < 2^33, so y 2^16 fits
-        return t > (int64_t{1} << 30) ? (int64_t{1} << 30) : (t < -(int64_t{1} << 30) ? -(int64_t{1} << 30) : t);
+        constexpr int64_t kMax = int64_t{1} << 30;
+        const uint64_t m = static_cast<uint64_t>(y < 0 ? -y : y);
+        const int len = m >> 32 ? 64 - clz32(static_cast<uint32_t>(m >> 32)) : (m ? 32 - clz32(static_cast<uint32_t>(m)) : 0);
+        const int k = len > 15 ? len - 15 : 0;
+        const int64_t dk = d >> k;
+        const int64_t t = dk >= (1 << 14)
+                              ? static_cast<int32_t>((y >> k) * 65536) / static_cast<int32_t>(dk < INT32_MAX ? dk : INT32_MAX)
+                              : (y * 65536) / d;  // |y| < 2^33, so y 2^16 fits
+        return t > kMax ? kMax : (t < -kMax ? -kMax : t);
     };
     const int64_t t_top = tangent(top, top >= 0 ? w - rr : w + rr);
     const int64_t t_bottom = tangent(bottom, bottom >= 0 ? w + rr : w - rr);
@@ -128,8 +141,15 @@ bool start_frame(const FixedScene& scene, const SceneGraph& graph, Shading shadi
     // No triangle looked at yet (strips only: a whole frame has no later strip to tell).
     fs.triangle_rows = cluster_rows && a.triangle_rows;
     if (fs.triangle_rows) {
-        for (uint32_t k = 0; k < scene.triangle_count; ++k)
-            a.triangle_rows[2 * k] = kRowsUnknown[0], a.triangle_rows[2 * k + 1] = kRowsUnknown[1], a.kept_of[k] = 0;
+        // Both rows of a triangle as one word (the rows start 4-byte aligned, after the records).
+        typedef uint32_t __attribute__((may_alias)) word;
+        uint16_t unknown[2];
+        unknown[0] = static_cast<uint16_t>(kRowsUnknown[0]), unknown[1] = static_cast<uint16_t>(kRowsUnknown[1]);
+        uint32_t both;
+        __builtin_memcpy(&both, unknown, 4);
+        word* const rows = reinterpret_cast<word*>(a.triangle_rows);
+        for (uint32_t k = 0; k < scene.triangle_count; ++k) rows[k] = both;
+        __builtin_memset(a.kept_of, 0, scene.triangle_count);
         const uint32_t stride = kept_stride(shading);  // nothing kept (kept.h: a tag of 0)
         for (uint32_t k = 0; k < kKeptSlots; ++k) *reinterpret_cast<uint32_t*>(a.kept + k * stride) = 0;
         fs.kept_next = 0;

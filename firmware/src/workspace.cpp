@@ -40,6 +40,9 @@ RecordArea record_area(const FixedScene& scene, Shading shading, const Workspace
     // The triangles' rows and entries after the records, the kept triangles 8-byte aligned after them.
     const uint32_t records = a.capacity * a.stride, kept = (records + triangle_rows_bytes(scene.triangle_count) + 7u) & ~7u;
     const bool extras = !a.cache && area >= kept + kept_bytes(shading);
+    static_assert(sizeof(Slot<DiffuseShader>) % 4 == 0 && sizeof(Slot<GouraudShader>) % 4 == 0 &&
+                      sizeof(Slot<PhongShader>) % 4 == 0,
+                  "the triangles' rows start 4-byte aligned (start_frame writes them a word a triangle)");
     a.triangle_rows = extras ? reinterpret_cast<int16_t*>(a.memory + records) : nullptr;
     a.kept_of = extras ? a.memory + records + 4 * scene.triangle_count : nullptr;
     a.kept = extras ? a.memory + kept : nullptr;
