@@ -63,13 +63,16 @@ bool facing_away(const Cluster& k, Vec3l eye) {
     uint64_t m = 2 * static_cast<uint64_t>(k.radius);
     for (int a = 0; a < 3; ++a) m |= static_cast<uint64_t>(d[a] < 0 ? -d[a] : d[a]);
     const int s = m >> 15 ? 64 - clz64(m) - 15 : 0;
-    int64_t dd = 0, ad = 0;
+    // |v| < 2^15: dd < 3 2^30 and |ad| < 3 2^29 in 32 bits (64-bit products
+    // are libgcc calls on ARMv6-M).
+    uint32_t dd = 0;
+    int32_t ad = 0;
     for (int a = 0; a < 3; ++a) {
-        const int64_t v = d[a] >> s;
-        dd += v * v;
+        const int32_t v = static_cast<int32_t>(d[a] >> s);
+        dd += static_cast<uint32_t>(v * v);
         ad += v * k.axis[a];  // Q14
     }
-    const int64_t lhs = ad - ((((2 * static_cast<int64_t>(k.radius)) >> s) + 2) << 14);
+    const int64_t lhs = static_cast<int64_t>(ad) - ((((2 * static_cast<int64_t>(k.radius)) >> s) + 2) << 14);
     if (lhs <= 0) return false;
     return static_cast<uint64_t>(lhs) * static_cast<uint64_t>(lhs) >
            static_cast<uint64_t>(k.cutoff) * k.cutoff * static_cast<uint64_t>(dd);
