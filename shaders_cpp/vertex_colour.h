@@ -130,7 +130,7 @@ struct ColourTriangle {
         else return perspective;
     }
 
-    int setup(const Uniforms&, const TriangleIn& t, Corners& out) {
+    __attribute__((always_inline)) int setup(const Uniforms&, const TriangleIn& t, Corners& out) {
         const int32_t* c[3] = {t.attr[0], t.attr[1], t.attr[2]};  // the colours, Q16 levels
         int32_t dmax = 0;
         for (int k = 1; k < 3; ++k)

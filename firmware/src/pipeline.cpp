@@ -126,10 +126,9 @@ struct FrameJob {
             clip(idx, v);
             return;
         }
-        Kept<Shader>* keep = nullptr;
         if (track_rows && rows_known) {
             // An earlier strip found its rows (and these reach this strip).
-            if (keep_tag && rows_of[1] >= rows_hi) keep = take_kept();
+            if (keep_tag && rows_of[1] >= rows_hi) return triangle_to_keep(idx, v, face, *take_kept());
         } else if (track_rows) {
             const int32_t y0 = v[0]->r.y, y1 = v[1]->r.y, y2 = v[2]->r.y;
             const int32_t lo = y0 < y1 ? (y0 < y2 ? y0 : y2) : (y1 < y2 ? y1 : y2);
@@ -148,21 +147,51 @@ struct FrameJob {
             }
             // Kept for the next strip down if its box reaches into it (strips
             // drawn top down, as a panel scans; in any other order nothing
-            // kept is used, and the frame is the same). (Copied there, not
-            // set up there: the whole frame's code stays as it was.)
-            if (keep_tag && last >= rows_hi) keep = take_kept();
+            // kept is used, and the frame is the same).
+            if (keep_tag && last >= rows_hi) return triangle_to_keep(idx, v, face, *take_kept());
         }
-        using raster::kWinding;
         raster::Corner c[3];
         raster::Setup s;
-        for (int k = 0; k < 3; ++k) c[k] = {v[kWinding[k]]->r.x, v[kWinding[k]]->r.y, v[kWinding[k]]->r.depth};
+        corners_of(v, c);
         if (!raster::setup_triangle(c, rows_lo, rows_hi, target.width, s)) {
             ++st.culled;
-            return;  // (an entry taken stays empty)
+            return;
         }
         ++st.rasterized;
-        // Light only the vertices of triangles that are drawn.
         int32_t buf[3][kMaxAttributes];
+        TriangleIn t;
+        shader_in(idx, v, face, buf, t);
+        draw<false>(s, c, t, nullptr);
+    }
+
+    // The rest of triangle() for one that is kept: set up in its entry, the
+    // rest made there (out of line: the whole frame's code stays as it was).
+    __attribute__((noinline)) void triangle_to_keep(const uint16_t* idx, S* const v[3], const FacePlane* face,
+                                                    Kept<Shader>& keep) {
+        corners_of(v, keep.c);
+        if (!raster::setup_triangle(keep.c, rows_lo, rows_hi, target.width, keep.s)) {
+            ++st.culled;
+            return;  // (the entry stays empty)
+        }
+        ++st.rasterized;
+        int32_t buf[3][kMaxAttributes];
+        TriangleIn t;
+        shader_in(idx, v, face, buf, t);
+        draw<true>(keep.s, keep.c, t, &keep);
+    }
+
+    // The rasterizer's corners (kWinding) of the records.
+    static void corners_of(S* const v[3], raster::Corner c[3]) {
+        using raster::kWinding;
+        for (int k = 0; k < 3; ++k) c[k] = {v[kWinding[k]]->r.x, v[kWinding[k]]->r.y, v[kWinding[k]]->r.depth};
+    }
+
+    // What the shader's triangle setup reads, its corners lit first (only
+    // the vertices of triangles that are drawn are lit); buf holds the
+    // attributes t points at.
+    __attribute__((always_inline)) void shader_in(const uint16_t* idx, S* const v[3], const FacePlane* face,
+                                                  int32_t buf[3][kMaxAttributes], TriangleIn& t) {
+        using raster::kWinding;
         const int32_t* attr[3];
         for (int k = 0; k < 3; ++k) {
             if (!cache) light(idx[k], *v[k]);
@@ -171,7 +200,6 @@ struct FrameJob {
             else attr[k] = Shader::attributes(u, idx[k], v[k]->data(), buf[k]);
         }
         QR_PROFILE(kStageSetup);
-        TriangleIn t;
         for (int k = 0; k < 3; ++k) {
             const Record& r = v[kWinding[k]]->r;
             t.attr[k] = attr[kWinding[k]];
@@ -183,8 +211,6 @@ struct FrameJob {
         }
         t.clipped = false;
         t.face = face;
-        if (keep) draw_to_keep(s, c, t, keep);
-        else draw<false>(s, c, t, nullptr);
     }
 
     // The triangles [first, first + count) of the mesh: those facing away
@@ -234,15 +260,6 @@ struct FrameJob {
         const uint32_t id = mesh.first_record + i;
         const uint32_t k = slot_of(id);
         if (tag(k) == id) slot(k) = s;
-    }
-
-    // The setup and corners copied to the entry, the rest made there (the
-    // whole frame's code, without an entry, as it was).
-    __attribute__((noinline)) void draw_to_keep(const raster::Setup& s, const raster::Corner c[3], const TriangleIn& t,
-                                                Kept<Shader>* keep) {
-        keep->s = s;
-        for (int k = 0; k < 3; ++k) keep->c[k] = c[k];
-        draw<true>(keep->s, keep->c, t, keep);
     }
 
     // kKeep: s and c are keep's, and the rest goes there too.

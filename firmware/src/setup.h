@@ -126,7 +126,7 @@ constexpr int kWinding[3] = {0, 2, 1};
 // (|v_k - v_0| < 2^30), one shift for the group: for attributes that share a
 // scale (the three colour channels, a vector's components).
 template <int kCount>
-inline void make_planes(const Setup& s, const int32_t* const v[3], int first, Plane* out) {
+__attribute__((always_inline)) inline void make_planes(const Setup& s, const int32_t* const v[3], int first, Plane* out) {
     const int32_t* const v0 = v[0] + first;
     const int32_t* const v1 = v[1] + first;
     const int32_t* const v2 = v[2] + first;
