@@ -100,6 +100,16 @@ bool start_frame(const FixedScene& scene, const SceneGraph& graph, Shading shadi
     fs.row_entries = static_cast<uint16_t>(entries);
     int16_t* rows = fs.rows();
     uint16_t entry = 0;
+    // With the triangles' rows (strips where RAM allows) the first strip to
+    // look at a cluster finds its rows from its vertices, and no triangle is
+    // looked at again unless a strip reaches it: every cluster starts with
+    // every row, and its sphere (two divisions, 0.07 M of the M0's frame)
+    // would skip nothing (a cluster facing away is culled in the first strip,
+    // skipped in the rest). (A cache smaller than the mesh does need it: a
+    // cluster looked at early would have its vertices transformed again.)
+    const RecordArea a = record_area(scene, shading, work);
+    const bool triangle_rows = cluster_rows && a.triangle_rows;
+    const bool spheres = cluster_rows && !triangle_rows;
     const vertex::DepthRange depth = vertex::depth_range(scene, graph);
     auto to_lu = [](int64_t v) {
         return static_cast<int32_t>(clamp_i64(rshift_round64(v, kMeshFineBits), INT32_MIN, INT32_MAX));
@@ -124,14 +134,14 @@ bool start_frame(const FixedScene& scene, const SceneGraph& graph, Shading shadi
         int16_t* r = rows + 2 * entry;
         if (mesh.clusters) {
             for (uint16_t k = 0; k < mesh.cluster_count; ++k) {
-                if (cluster_rows)
+                if (spheres)
                     sphere_rows(os.view, os.view.object_to_camera.apply(mesh.clusters[k].centre), mesh.clusters[k].radius,
                                 r + 2 * k);
                 else
                     r[2 * k] = 0, r[2 * k + 1] = static_cast<int16_t>(height - 1);
                 if (facing_away(mesh.clusters[k], eye)) r[2 * k] = static_cast<int16_t>(r[2 * k] | kFacingAway);
             }
-        } else if (cluster_rows) {
+        } else if (spheres) {
             sphere_rows(os.view, os.view.object_to_camera.apply(mesh.bound_centre), mesh.bound_radius, r);
         } else {
             r[0] = 0, r[1] = static_cast<int16_t>(height - 1);
@@ -139,10 +149,9 @@ bool start_frame(const FixedScene& scene, const SceneGraph& graph, Shading shadi
         entry = static_cast<uint16_t>(entry + os.clusters);
     }
     // Nothing projected yet: clear every record's state byte.
-    const RecordArea a = record_area(scene, shading, work);
     for (uint32_t k = 0; k < a.capacity; ++k) reinterpret_cast<vertex::Record*>(a.memory + k * a.stride)->rw_shift_state = 0;
     // No triangle looked at yet (strips only: a whole frame has no later strip to tell).
-    fs.triangle_rows = cluster_rows && a.triangle_rows;
+    fs.triangle_rows = triangle_rows;
     if (fs.triangle_rows) {
         // Both rows of a triangle as one word (the rows start 4-byte aligned, after the records).
         typedef uint32_t __attribute__((may_alias)) word;
@@ -152,7 +161,8 @@ bool start_frame(const FixedScene& scene, const SceneGraph& graph, Shading shadi
         __builtin_memcpy(&both, unknown, 4);
         word* const rows = reinterpret_cast<word*>(a.triangle_rows);
         for (uint32_t k = 0; k < scene.triangle_count; ++k) rows[k] = both;
-        __builtin_memset(a.kept_of, 0, scene.triangle_count);
+        // (kept_of needs no clearing: an entry is the triangle's only if its
+        // tag says so, and every tag is cleared here.)
         const uint32_t stride = kept_stride(shading);  // nothing kept (kept.h: a tag of 0)
         for (uint32_t k = 0; k < kKeptSlots; ++k) *reinterpret_cast<uint32_t*>(a.kept + k * stride) = 0;
         fs.kept_next = 0;

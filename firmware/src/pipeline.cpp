@@ -232,7 +232,7 @@ struct FrameJob {
                 rows_known = r[0] != kRowsUnknown[0];
                 // Set up by an earlier strip and kept: drawn from what it kept.
                 const uint32_t n = triangles_before + i;
-                Kept<Shader>& k = kept[kept_of[n]];
+                Kept<Shader>& k = kept[kept_of[n] & (kKeptSlots - 1)];  // (any byte: the tag decides)
                 if (k.tag == n + 1) {
                     draw_kept(k);
                     continue;
@@ -486,6 +486,7 @@ void render_with(const FixedScene& scene, FrameState& fs, Target& t, Workspace& 
             looked += count;
             if (rows[2 * k] & kFacingAway) {
                 st.culled += count;
+                if (tri_rows) rows[2 * k] = 1, rows[2 * k + 1] = 0;  // and the later strips skip it
                 continue;
             }
             f.y_lo = INT32_MAX, f.y_hi = INT32_MIN, f.y_bounds = true;

@@ -82,7 +82,7 @@
 // 32, 4.167 / 4.249 / 6.107 M with 64, 4.128 / 4.210 / 6.048 M with 128. 64:
 // within 1 % of 128 in half the RAM.
 #ifndef QR_KEPT_TRIANGLES
-#define QR_KEPT_TRIANGLES 64
+#define QR_KEPT_TRIANGLES 128
 #endif
 
 // Specular power: 0 = table indexed by 1 - x with linear interpolation (the
