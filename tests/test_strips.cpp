@@ -119,11 +119,11 @@ TEST(Strips, ClustersKeepEachStripToTheTrianglesNearIt) {
 
 TEST(Strips, TriangleRowsAndKeptTrianglesCutTheWorkNotTheFrame) {
     // With each triangle's rows kept (workspace_strip_bytes), a strip skips
-    // the triangles an earlier strip found outside it, and the face test of
-    // those facing away: 30 strips of 8 rows culled or set up 10,342 (10,350
-    // in reverse order) against 17,614 without the rows (the test above).
-    // They rasterize the same 2,453, and top down 823 of those come from the
-    // setup a strip above kept (QR_KEPT_TRIANGLES 64); in reverse order
+    // the triangles an earlier strip found outside it or facing away, and a
+    // cluster facing away is culled once: 30 strips of 8 rows culled or set
+    // up 6,158 against 17,614 without the rows (the test above). They
+    // rasterize the same 2,453, and top down 895 of those come from the
+    // setup a strip above kept (QR_KEPT_TRIANGLES 128); in reverse order
     // nothing kept is for the next strip.
     auto c = convert_scene(load_gltf_scene(qr::test::default_scene_path()));
     const qr::Shading sh = qr::Shading::gouraud;
@@ -137,8 +137,8 @@ TEST(Strips, TriangleRowsAndKeptTrianglesCutTheWorkNotTheFrame) {
         const Frame strips = render_frame(*c, sh, 240, 8, reverse, qr::workspace_strip_bytes(c->fixed, sh));
         EXPECT_TRUE(strips.color == whole.color && strips.depth == whole.depth);
         EXPECT_EQ(strips.rasterized, without.rasterized);
-        EXPECT_LE(100 * strips.visited, 62 * without.visited) << "without " << without.visited << " with " << strips.visited;
-        if (!reverse) EXPECT_GE(strips.kept, 800u) << "of " << strips.rasterized - whole.rasterized << " set up again";
+        EXPECT_LE(100 * strips.visited, 40 * without.visited) << "without " << without.visited << " with " << strips.visited;
+        if (!reverse) EXPECT_GE(strips.kept, 880u) << "of " << strips.rasterized - whole.rasterized << " set up again";
     }
     // One byte short: neither, the strips do what they did without them.
     const Frame short_one = render_frame(*c, sh, 240, 8, false, qr::workspace_strip_bytes(c->fixed, sh) - 1);

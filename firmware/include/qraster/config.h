@@ -75,12 +75,14 @@
 // Triangles kept between strips (firmware/src/kept.h) where the workspace
 // has room (workspace_strip_bytes): a power of two up to 256, each entry 320
 // B (diffuse, gouraud) or 400 B (phong). 30 strips of 8 rows set up 896
-// triangles again without them; with 64 entries 823 of those are drawn
-// from an entry, with 128 895 (test_strips). M3, pose 0,
-// diffuse / gouraud / phong (mcu-profile of qraster_mps2_strips,
-// render_strips with its clears and copies): 4.550 / 4.633 / 6.740 M with
-// 32, 4.167 / 4.249 / 6.107 M with 64, 4.128 / 4.210 / 6.048 M with 128. 64:
-// within 1 % of 128 in half the RAM.
+// triangles again without them; 823 of those are drawn from an entry with
+// 64 entries, 895 with 128 (test_strips). Pose 0, diffuse / gouraud / phong
+// (mcu-profile of qraster_mps2_strips, render_strips with its clears and
+// copies): M3 4.046 / 4.150 / 6.019 M with 64, 4.008 / 4.113 / 5.961 M with
+// 128; M0 5.926 / 6.063 / 9.299 M and 5.869 / 6.008 / 9.209 M. (With 32, at
+// an earlier commit, M3 4.550 / 4.633 / 6.740 M against 64's 4.167 / 4.249 /
+// 6.107 M.) 128: what takes the strips with every record within 1.3x the
+// whole frame on both cores (bench_mcu.sh), for 25 KB more than 64.
 #ifndef QR_KEPT_TRIANGLES
 #define QR_KEPT_TRIANGLES 128
 #endif
