@@ -198,6 +198,11 @@ struct PhongFrag<2> {
     static constexpr int kGroups = 2, kGroupSize[2] = {3, 3};
     static constexpr bool kPrecise = false;
     struct Const {};
+#if !QR_PHONG_LV_PER_VERTEX
+    // On ARMv6-M, traverse.h draws its spans with span_armv6m.h's
+    // unit_diffuse_spans: this shade in assembly, the same bits, from this table.
+    static constexpr const uint32_t* kUnitDiffuseSeeds = phong::kLengthSeeds.e;
+#endif
     static void shade(const Uniforms& u, const Const&, const uint32_t v[], int32_t rgb[3]) {
         const int32_t nx = static_cast<int32_t>(v[0]) >> 14, ny = static_cast<int32_t>(v[1]) >> 14,
                       nz = static_cast<int32_t>(v[2]) >> 14;

@@ -117,6 +117,17 @@ struct WritesLevels<F, decltype(void(F::kLevels))> {
     static constexpr bool value = F::kLevels;
 };
 
+// Frag::kUnitDiffuseSeeds, null where it is not declared: a program whose
+// shade is span_armv6m.h's unit_diffuse_spans (PhongFrag<2>), with its seed table.
+template <class F, class = void>
+struct UnitDiffuseSeeds {
+    static constexpr const uint32_t* value = nullptr;
+};
+template <class F>
+struct UnitDiffuseSeeds<F, decltype(void(F::kUnitDiffuseSeeds))> {
+    static constexpr const uint32_t* value = F::kUnitDiffuseSeeds;
+};
+
 // A fragment program over stepped values: `Frag` has kVaryings and
 //   static void shade(const Uniforms&, const typename Frag::Const&, const uint32_t v[], int32_t rgb[3])
 // writing 8-bit levels (unclamped). Returns the fragments that failed the depth test.
@@ -143,10 +154,12 @@ uint32_t run_spans(const SpanStart* __restrict sp, int count, const Bary& bary, 
         flat = store(rgb, 0, 0);
     }
 #if defined(QR_SPAN_ARMV6M)
-    // On the Cortex-M0 the per-vertex modes' colour and a flat program: every
-    // span, its start and its pixels, in span_armv6m.h.
+    // On the Cortex-M0 the per-vertex modes' colour, a flat program and the
+    // Phong mode's unit diffuse one: every span, its start and its pixels, in
+    // span_armv6m.h.
     constexpr bool kLevelAsm = WritesLevels<Frag>::value && N == 3 && !Frag::kPrecise;  // P is Plane
-    if constexpr (kLevelAsm || kFlat) {
+    constexpr bool kUnitDiffuse = UnitDiffuseSeeds<Frag>::value != nullptr && N == 6 && !Frag::kPrecise;
+    if constexpr (kLevelAsm || kFlat || kUnitDiffuse) {
         static_assert(kDepthStep == 14, "level_spans shifts the depth by 14");
         static_assert(sizeof(SpanStart) == 12 && offsetof(SpanStart, x1) == 8, "SpanStart as level_spans reads it");
         static_assert(offsetof(Bary, e2) == 0 && offsetof(Bary, ex2) == 4 && offsetof(Bary, ey2) == 8 &&
@@ -157,18 +170,31 @@ uint32_t run_spans(const SpanStart* __restrict sp, int count, const Bary& bary, 
                           offsetof(Plane, row_shift) == 12 && offsetof(Plane, gx) == 16,
                       "Plane as level_spans reads it");
         if (count <= 0) return 0;
-        LevelJob job{sp, count, &b, &dp, kLevelAsm ? pl : nullptr, reinterpret_cast<uint8_t*>(depth_base), 2 * width,
-                     static_cast<int32_t>(colour_from_depth), 0, fragments, kLevelAsm ? kRgb565Tables.to5 : nullptr,
-                     kLevelAsm ? kRgb565Tables.to6 : nullptr};
-        if constexpr (kLevelAsm) {
-            level_spans(&job);
+        if constexpr (kUnitDiffuse) {
+            static_assert(offsetof(MaterialLevels, ambient) == 0 && offsetof(MaterialLevels, diffuse) == 12 &&
+                              offsetof(MaterialLevels, diffuse_shift) == 36,
+                          "MaterialLevels as unit_diffuse_spans reads it");
+            UnitDiffuseJob job{{sp, count, &b, &dp, pl, reinterpret_cast<uint8_t*>(depth_base), 2 * width,
+                                static_cast<int32_t>(colour_from_depth), 0, fragments, kRgb565Tables.to5, kRgb565Tables.to6},
+                               UnitDiffuseSeeds<Frag>::value,
+                               &u.material};
+            unit_diffuse_spans(&job);
+            fragments = job.level.fragments;
+            return job.level.hidden;
         } else {
-            uint16_t value;
-            __builtin_memcpy(&value, &flat, 2);
-            flat_spans(&job, value);
+            LevelJob job{sp, count, &b, &dp, kLevelAsm ? pl : nullptr, reinterpret_cast<uint8_t*>(depth_base), 2 * width,
+                         static_cast<int32_t>(colour_from_depth), 0, fragments, kLevelAsm ? kRgb565Tables.to5 : nullptr,
+                         kLevelAsm ? kRgb565Tables.to6 : nullptr};
+            if constexpr (kLevelAsm) {
+                level_spans(&job);
+            } else {
+                uint16_t value;
+                __builtin_memcpy(&value, &flat, 2);
+                flat_spans(&job, value);
+            }
+            fragments = job.fragments;
+            return job.hidden;
         }
-        fragments = job.fragments;
-        return job.hidden;
     }
 #endif
     for (; count > 0; --count, ++sp) {
