@@ -237,8 +237,9 @@ if(QR_BOARD STREQUAL "mps2-an385")
               --host-qraster ${QR_HOST_QRASTER} --scene ${scene} --poses "${QR_FIRMWARE_POSES}"
               --work ${QR_TEST_DIR}/${t} --timeout ${QR_TIMEOUT} --expect-instructions-per-tick 40.000)
   endforeach()
-  # (b) The M0's assembly span loop (firmware/src/span_armv6m.h) against the
-  # C++ it replaces, on random spans that reach every clamp, on the device.
+  # (b) The M0's assembly span loops (firmware/src/span_armv6m.h: the levels',
+  # the Phong mode's unit diffuse one) against the C++ they replace, on random
+  # spans that reach every clamp, on the device.
   if(QR_MCU_CPU STREQUAL "cortex-m0" AND QR_PIPELINE_FORMATS STREQUAL "RGB565")
     qr_firmware(qraster_mps2_span_test ${ld} mps2-an385/span_test.cpp)
     target_include_directories(qraster_mps2_span_test PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
@@ -247,7 +248,7 @@ if(QR_BOARD STREQUAL "mps2-an385")
       COMMAND ${QR_QEMU_ARM} -M mps2-an385 -nographic -monitor none -semihosting-config enable=on,target=native
               -kernel $<TARGET_FILE:qraster_mps2_span_test>)
     set_tests_properties(firmware.mps2.${cpu}.level_span PROPERTIES TIMEOUT 60 LABELS firmware
-      PASS_REGULAR_EXPRESSION "level_spans: 1500 triangles, [0-9]+ spans, [0-9]+ pixels, [0-9]+ hidden. shaded below 0 [0-9/]+, above 255 [0-9/]+: all equal")
+      PASS_REGULAR_EXPRESSION "level_spans: 1500 triangles, [0-9]+ spans, [0-9]+ pixels, [0-9]+ hidden. shaded below 0 [0-9/]+, above 255 [0-9/]+: all equal\nunit_diffuse_spans: 1500 triangles, [0-9]+ spans, [0-9]+ pixels, [0-9]+ hidden, [0-9]+ lit. shaded below 0 [0-9/]+, above 255 [0-9/]+: all equal")
     # (c) The M0's assembly span walker (firmware/src/walk_armv6m.h) against
     # the C++ walker and the full test, on random small triangles.
     qr_firmware(qraster_mps2_walk_test ${ld} mps2-an385/walk_test.cpp)
