@@ -241,24 +241,22 @@ if(QR_BOARD STREQUAL "mps2-an385")
   # the Phong mode's unit diffuse one) against the C++ they replace, on random
   # spans that reach every clamp, on the device.
   if(QR_MCU_CPU STREQUAL "cortex-m0" AND QR_PIPELINE_FORMATS STREQUAL "RGB565")
-    qr_firmware(qraster_mps2_span_test ${ld} mps2-an385/span_test.cpp)
-    target_include_directories(qraster_mps2_span_test PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
-    target_link_libraries(qraster_mps2_span_test PRIVATE qraster_core)
-    add_test(NAME firmware.mps2.${cpu}.level_span
-      COMMAND ${QR_QEMU_ARM} -M mps2-an385 -nographic -monitor none -semihosting-config enable=on,target=native
-              -kernel $<TARGET_FILE:qraster_mps2_span_test>)
-    set_tests_properties(firmware.mps2.${cpu}.level_span PROPERTIES TIMEOUT 60 LABELS firmware
-      PASS_REGULAR_EXPRESSION "level_spans: 1500 triangles, [0-9]+ spans, [0-9]+ pixels, [0-9]+ hidden. shaded below 0 [0-9/]+, above 255 [0-9/]+: all equal\nunit_diffuse_spans: 1500 triangles, [0-9]+ spans, [0-9]+ pixels, [0-9]+ hidden, [0-9]+ lit. shaded below 0 [0-9/]+, above 255 [0-9/]+: all equal")
+    # A device test of the core's internals: its ELF, run under QEMU, passes
+    # when its one line matches.
+    function(qr_mps2_core_test target source test regex)
+      qr_firmware(${target} ${ld} ${source})
+      target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+      target_link_libraries(${target} PRIVATE qraster_core)
+      add_test(NAME ${test}
+        COMMAND ${QR_QEMU_ARM} -M mps2-an385 -nographic -monitor none -semihosting-config enable=on,target=native
+                -kernel $<TARGET_FILE:${target}>)
+      set_tests_properties(${test} PROPERTIES TIMEOUT 60 LABELS firmware PASS_REGULAR_EXPRESSION "${regex}")
+    endfunction()
+    qr_mps2_core_test(qraster_mps2_span_test mps2-an385/span_test.cpp firmware.mps2.${cpu}.level_span
+      "level_spans: 1500 triangles, [0-9]+ spans, [0-9]+ pixels, [0-9]+ hidden. shaded below 0 [0-9/]+, above 255 [0-9/]+: all equal\nunit_diffuse_spans: 1500 triangles, [0-9]+ spans, [0-9]+ pixels, [0-9]+ hidden, [0-9]+ lit. shaded below 0 [0-9/]+, above 255 [0-9/]+: all equal")
     # (c) The M0's assembly span walker (firmware/src/walk_armv6m.h) against
     # the C++ walker and the full test, on random small triangles.
-    qr_firmware(qraster_mps2_walk_test ${ld} mps2-an385/walk_test.cpp)
-    target_include_directories(qraster_mps2_walk_test PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
-    target_link_libraries(qraster_mps2_walk_test PRIVATE qraster_core)
-    add_test(NAME firmware.mps2.${cpu}.walk
-      COMMAND ${QR_QEMU_ARM} -M mps2-an385 -nographic -monitor none -semihosting-config enable=on,target=native
-              -kernel $<TARGET_FILE:qraster_mps2_walk_test>)
-    set_tests_properties(firmware.mps2.${cpu}.walk PROPERTIES TIMEOUT 60 LABELS firmware
-      PASS_REGULAR_EXPRESSION "walk: [0-9]+ triangles [(][0-9]+ whole, [0-9]+ with vertex rows, [0-9]+ clipped[)], [0-9]+ spans. halves in/in [0-9]+, in/out [0-9]+, out/in [0-9]+, out/out [0-9]+, one row [0-9]+, more [0-9]+: all equal")
+    qr_mps2_core_test(qraster_mps2_walk_test mps2-an385/walk_test.cpp firmware.mps2.${cpu}.walk "walk: [0-9]+ triangles [(][0-9]+ whole, [0-9]+ with vertex rows, [0-9]+ clipped[)], [0-9]+ spans. halves in/in [0-9]+, in/out [0-9]+, out/in [0-9]+, out/out [0-9]+, one row [0-9]+, more [0-9]+: all equal")
   endif()
 elseif(QR_BOARD STREQUAL "lm3s6965evb")
   # --- EK-LM3S6965: the OLED --------------------------------------------------

@@ -18,6 +18,7 @@
 #include "shaders_cpp/shader.h"  // what traverse.h's fragment programs see
 #include "span_armv6m.h"
 #include "text.h"
+#include "xorshift.h"
 #include "traverse.h"
 
 #if !defined(QR_SPAN_ARMV6M)
@@ -28,13 +29,7 @@ namespace {
 
 using qr::raster::kDepthStep;
 
-uint32_t g_state = 0x9E3779B9u;
-uint32_t next() {  // xorshift32
-    g_state ^= g_state << 13;
-    g_state ^= g_state >> 17;
-    g_state ^= g_state << 5;
-    return g_state;
-}
+Xorshift32 next{0x9E3779B9u};
 
 constexpr int kW = 64, kH = 8;                    // the target: kH rows of kW pixels
 constexpr int32_t kColourOffset = 2 * kW * kH;    // the colour buffer after the depth buffer, in bytes

@@ -16,6 +16,7 @@
 #include "semihost.h"
 #include "shaders_cpp/shader.h"  // what traverse.h's fragment programs see
 #include "text.h"
+#include "xorshift.h"
 #include "traverse.h"
 #include "walk_armv6m.h"
 
@@ -31,13 +32,7 @@ using qr::raster::Setup;
 using qr::raster::SpanStart;
 using qr::raster::Walker;
 
-uint32_t g_state = 0x2545F491u;
-uint32_t next() {  // xorshift32
-    g_state ^= g_state << 13;
-    g_state ^= g_state >> 17;
-    g_state ^= g_state << 5;
-    return g_state;
-}
+Xorshift32 next{0x2545F491u};
 int32_t below(uint32_t n) { return static_cast<int32_t>(next() % n); }
 
 constexpr int kW = 48, kH = 40;  // the target: rows [0, kH), kW pixels wide
