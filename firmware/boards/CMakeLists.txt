@@ -242,8 +242,9 @@ if(QR_BOARD STREQUAL "mps2-an385")
   # spans that reach every clamp, on the device.
   if(QR_MCU_CPU STREQUAL "cortex-m0" AND QR_PIPELINE_FORMATS STREQUAL "RGB565")
     # A device test of the core's internals: its ELF, run under QEMU, passes
-    # when its one line matches.
-    function(qr_mps2_core_test target source test regex)
+    # when its one line matches. (A macro: qr_firmware adds the ELF to
+    # QR_FIRMWARE_ELFS for its symbol check in the scope it is called from.)
+    macro(qr_mps2_core_test target source test regex)
       qr_firmware(${target} ${ld} ${source})
       target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
       target_link_libraries(${target} PRIVATE qraster_core)
@@ -251,7 +252,7 @@ if(QR_BOARD STREQUAL "mps2-an385")
         COMMAND ${QR_QEMU_ARM} -M mps2-an385 -nographic -monitor none -semihosting-config enable=on,target=native
                 -kernel $<TARGET_FILE:${target}>)
       set_tests_properties(${test} PROPERTIES TIMEOUT 60 LABELS firmware PASS_REGULAR_EXPRESSION "${regex}")
-    endfunction()
+    endmacro()
     qr_mps2_core_test(qraster_mps2_span_test mps2-an385/span_test.cpp firmware.mps2.${cpu}.level_span
       "level_spans: 1500 triangles, [0-9]+ spans, [0-9]+ pixels, [0-9]+ hidden. shaded below 0 [0-9/]+, above 255 [0-9/]+: all equal\nunit_diffuse_spans: 1500 triangles, [0-9]+ spans, [0-9]+ pixels, [0-9]+ hidden, [0-9]+ lit. shaded below 0 [0-9/]+, above 255 [0-9/]+: all equal")
     # (c) The M0's assembly span walker (firmware/src/walk_armv6m.h) against
