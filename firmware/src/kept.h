@@ -49,5 +49,4 @@ constexpr uint32_t kKeptSlots = QR_KEPT_TRIANGLES;
 static_assert(kKeptSlots > 1 && kKeptSlots <= 256 && (kKeptSlots & (kKeptSlots - 1)) == 0,
               "QR_KEPT_TRIANGLES: a power of two up to 256");
 
-
 }  // namespace qr

@@ -30,6 +30,12 @@ uint32_t kept_stride(Shading s) {
 
 uint32_t kept_bytes(Shading s) { return (kKeptSlots * kept_stride(s) + 7u) & ~7u; }
 
+namespace {
+// After `records` bytes of records: the triangles' rows and entries, then the
+// kept triangles, 8-byte aligned. The offset of those.
+uint32_t kept_offset(uint32_t records, uint32_t triangles) { return (records + triangle_rows_bytes(triangles) + 7u) & ~7u; }
+}  // namespace
+
 RecordArea record_area(const FixedScene& scene, Shading shading, const Workspace& work) {
     const uint32_t head = frame_state_bytes(scene), area = work.bytes - head;
     RecordArea a;
@@ -37,8 +43,7 @@ RecordArea record_area(const FixedScene& scene, Shading shading, const Workspace
     a.cache = area / record_bytes(shading, false) < scene.vertex_count;
     a.stride = record_bytes(shading, a.cache);
     a.capacity = a.cache ? area / a.stride : scene.vertex_count;
-    // The triangles' rows and entries after the records, the kept triangles 8-byte aligned after them.
-    const uint32_t records = a.capacity * a.stride, kept = (records + triangle_rows_bytes(scene.triangle_count) + 7u) & ~7u;
+    const uint32_t records = a.capacity * a.stride, kept = kept_offset(records, scene.triangle_count);
     const bool extras = !a.cache && area >= kept + kept_bytes(shading);
     static_assert(sizeof(Slot<DiffuseShader>) % 4 == 0 && sizeof(Slot<GouraudShader>) % 4 == 0 &&
                       sizeof(Slot<PhongShader>) % 4 == 0,
@@ -59,7 +64,7 @@ uint32_t workspace_cache_bytes(const FixedScene& scene, uint16_t slots, Shading 
 
 uint32_t workspace_strip_bytes(const FixedScene& scene, Shading shading) {
     const uint32_t records = static_cast<uint32_t>(scene.vertex_count) * record_bytes(shading, false);
-    return frame_state_bytes(scene) + ((records + triangle_rows_bytes(scene.triangle_count) + 7u) & ~7u) + kept_bytes(shading);
+    return frame_state_bytes(scene) + kept_offset(records, scene.triangle_count) + kept_bytes(shading);
 }
 
 namespace {
