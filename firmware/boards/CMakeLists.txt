@@ -237,13 +237,11 @@ if(QR_BOARD STREQUAL "mps2-an385")
               --host-qraster ${QR_HOST_QRASTER} --scene ${scene} --poses "${QR_FIRMWARE_POSES}"
               --work ${QR_TEST_DIR}/${t} --timeout ${QR_TIMEOUT} --expect-instructions-per-tick 40.000)
   endforeach()
-  # (b) The M0's assembly span loops (firmware/src/span_armv6m.h: the levels',
-  # the Phong mode's unit diffuse one) against the C++ they replace, on random
-  # spans that reach every clamp, on the device.
-  if(QR_MCU_CPU STREQUAL "cortex-m0" AND QR_PIPELINE_FORMATS STREQUAL "RGB565")
-    # A device test of the core's internals: its ELF, run under QEMU, passes
-    # when its one line matches. (A macro: qr_firmware adds the ELF to
-    # QR_FIRMWARE_ELFS for its symbol check in the scope it is called from.)
+  # Device tests of the core's internals (for the RGB565 build, the one its
+  # assembly is made for): an ELF, run under QEMU, passes when its one line
+  # matches. (A macro: qr_firmware adds the ELF to
+  # QR_FIRMWARE_ELFS for its symbol check in the scope it is called from.)
+  if(QR_PIPELINE_FORMATS STREQUAL "RGB565")
     macro(qr_mps2_core_test target source test regex)
       qr_firmware(${target} ${ld} ${source})
       target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
@@ -253,11 +251,17 @@ if(QR_BOARD STREQUAL "mps2-an385")
                 -kernel $<TARGET_FILE:${target}>)
       set_tests_properties(${test} PROPERTIES TIMEOUT 60 LABELS firmware PASS_REGULAR_EXPRESSION "${regex}")
     endmacro()
+    # (b) The assembly span walker (firmware/src/walk_thumb.h, the M0's and
+    # the M3's) against the C++ walker and the full test, on random small
+    # triangles.
+    qr_mps2_core_test(qraster_mps2_walk_test mps2-an385/walk_test.cpp firmware.mps2.${cpu}.walk "walk: [0-9]+ triangles [(][0-9]+ whole, [0-9]+ with vertex rows, [0-9]+ clipped[)], [0-9]+ spans. halves in/in [0-9]+, in/out [0-9]+, out/in [0-9]+, out/out [0-9]+, one row [0-9]+, more [0-9]+: all equal")
+  endif()
+  # (c) The M0's assembly span loops (firmware/src/span_armv6m.h: the levels',
+  # the Phong mode's unit diffuse one) against the C++ they replace, on random
+  # spans that reach every clamp, on the device.
+  if(QR_MCU_CPU STREQUAL "cortex-m0" AND QR_PIPELINE_FORMATS STREQUAL "RGB565")
     qr_mps2_core_test(qraster_mps2_span_test mps2-an385/span_test.cpp firmware.mps2.${cpu}.level_span
       "level_spans: 1500 triangles, [0-9]+ spans, [0-9]+ pixels, [0-9]+ hidden. shaded below 0 [0-9/]+, above 255 [0-9/]+: all equal\nunit_diffuse_spans: 1500 triangles, [0-9]+ spans, [0-9]+ pixels, [0-9]+ hidden, [0-9]+ lit. shaded below 0 [0-9/]+, above 255 [0-9/]+: all equal")
-    # (c) The M0's assembly span walker (firmware/src/walk_armv6m.h) against
-    # the C++ walker and the full test, on random small triangles.
-    qr_mps2_core_test(qraster_mps2_walk_test mps2-an385/walk_test.cpp firmware.mps2.${cpu}.walk "walk: [0-9]+ triangles [(][0-9]+ whole, [0-9]+ with vertex rows, [0-9]+ clipped[)], [0-9]+ spans. halves in/in [0-9]+, in/out [0-9]+, out/in [0-9]+, out/out [0-9]+, one row [0-9]+, more [0-9]+: all equal")
   endif()
 elseif(QR_BOARD STREQUAL "lm3s6965evb")
   # --- EK-LM3S6965: the OLED --------------------------------------------------

@@ -16,7 +16,7 @@
 #include "qraster/pipeline.h"
 #include "setup.h"
 #include "span_armv6m.h"
-#include "walk_armv6m.h"
+#include "walk_thumb.h"
 
 namespace qr {
 namespace raster {
@@ -349,9 +349,9 @@ struct Walker {
         this->o = o;
     }
     void half_inside(int y0, int y1, int el, int er) {
-#if defined(QR_WALK_ARMV6M)
+#if defined(QR_WALK_THUMB)
         const Setup& s = *setup;
-        // On ARMv6-M in walk_armv6m.h (the C++ below is its reference in
+        // On the Cortex-M0 and M3 in walk_thumb.h (the C++ below is its reference in
         // firmware.mps2.m0.walk).
         static_assert(sizeof(void*) == 4 && offsetof(Walker, setup) == 0 && offsetof(Walker, o) == 4,
                       "Walker as walk_rows and walk_triangle read it");
@@ -428,11 +428,11 @@ inline void walk(W& w, const Corner c[3], bool bounded) {
     if (on(vrow[b]) && vrow[b] != vrow[m] && vrow[b] != vrow[t]) w.vertex_row(vrow[b]);
 }
 
-// The spans of a small triangle (what traverse stores): walk; on ARMv6-M a
+// The spans of a small triangle (what traverse stores): walk; on the M0 and M3 a
 // triangle inside its box and without vertex rows (1544 of the 1557 walked
-// in the gouraud frame of pose 0) whole in walk_armv6m.h.
+// in the gouraud frame of pose 0) whole in walk_thumb.h.
 inline void find_spans(Walker& w, const Corner c[3], bool bounded) {
-#if defined(QR_WALK_ARMV6M)
+#if defined(QR_WALK_THUMB)
     static_assert(sizeof(Corner) == 12 && offsetof(Corner, y) == 4 && kSubpixelBits == 8,
                   "Corner and the sub-pixels as walk_triangle reads them");
     if (!bounded && walk_triangle(&w, c)) return;

@@ -1,7 +1,7 @@
-// The Cortex-M0's assembly span walker (firmware/src/walk_armv6m.h: a whole
+// The assembly span walker (firmware/src/walk_thumb.h: a whole
 // triangle inside its box, and the halves between vertex rows) against the
 // C++ walker it replaces (traverse.h's walk with Walker::half_inside_cpp),
-// run on the device (QEMU mps2-an385, M0 build): random small triangles set
+// run on the device (QEMU mps2-an385, M0 and M3 builds): random small triangles set
 // up as the pipeline sets them up (setup_triangle), inside the target and cut
 // by its edges (clipped boxes), with corners on rows of pixel centres (vertex
 // rows) and on pixel centres, flat tops and bottoms, slivers, one-row and
@@ -18,10 +18,10 @@
 #include "text.h"
 #include "xorshift.h"
 #include "traverse.h"
-#include "walk_armv6m.h"
+#include "walk_thumb.h"
 
-#if !defined(QR_WALK_ARMV6M)
-#error "walk_test checks the ARMv6-M walker: build it for the Cortex-M0"
+#if !defined(QR_WALK_THUMB)
+#error "walk_test checks the Thumb walker: build it for the Cortex-M0 or M3"
 #endif
 
 namespace {

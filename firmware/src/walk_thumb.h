@@ -1,4 +1,5 @@
-// Stage 4's span walker on ARMv6-M: a small triangle whose box holds it,
+// Stage 4's span walker in Thumb assembly (ARMv6-M's instructions, which
+// ARMv7-M runs too: the Cortex-M0 and M3 builds): a small triangle whose box holds it,
 // ordered by y and its two halves walked as traverse.h's walk does
 // (walk_triangle), and the rows between two vertex rows for walk itself
 // (walk_rows: Walker::half_monotone, all four of its forms), each row's span
@@ -31,12 +32,16 @@
 // walker takes 400 k). walk_triangle is a function of its own, not inlined
 // into each fragment program's traverse: inlined it took 30 k instructions
 // off that frame at one step of this work, for 15 KB more code.
-// firmware.mps2.m0.walk checks both on the device against the C++.
+// On the Cortex-M3 the same code takes the gouraud frame of pose 0 from
+// 2.990 M to 2.942 M instructions and phong's from 4.804 M to 4.754 M
+// (mcu-profile, against GCC's Thumb-2 code of the C++ walker).
+// firmware.mps2.m0.walk and firmware.mps2.m3.walk check both on the device
+// against the C++.
 #pragma once
 #include <stdint.h>
 
-#if defined(__ARM_ARCH_6M__)
-#define QR_WALK_ARMV6M 1
+#if defined(__ARM_ARCH_6M__) || defined(__ARM_ARCH_7M__)
+#define QR_WALK_THUMB 1
 
 namespace qr {
 namespace raster {
