@@ -182,9 +182,16 @@ uint32_t run_spans(const SpanStart* __restrict sp, int count, const Bary& bary, 
             fragments = job.level.fragments;
             return job.level.hidden;
         } else {
-            LevelJob job{sp, count, &b, &dp, kLevelAsm ? pl : nullptr, reinterpret_cast<uint8_t*>(depth_base), 2 * width,
-                         static_cast<int32_t>(colour_from_depth), 0, fragments, kLevelAsm ? kRgb565Tables.to5 : nullptr,
-                         kLevelAsm ? kRgb565Tables.to6 : nullptr};
+            // Field by field: GCC's aggregate initialisation of this one
+            // zeroed 32 of its bytes with a call of memset first (53
+            // instructions a flat triangle on the M0: 34 k in the gouraud
+            // frame of pose 0).
+            LevelJob job;
+            job.span = sp, job.count = count, job.bary = &b, job.depth = &dp;
+            job.levels = kLevelAsm ? pl : nullptr;
+            job.depth_row0 = reinterpret_cast<uint8_t*>(depth_base), job.row_bytes = 2 * width;
+            job.colour_offset = static_cast<int32_t>(colour_from_depth), job.hidden = 0, job.fragments = fragments;
+            job.to5 = kLevelAsm ? kRgb565Tables.to5 : nullptr, job.to6 = kLevelAsm ? kRgb565Tables.to6 : nullptr;
             if constexpr (kLevelAsm) {
                 level_spans(&job);
             } else {
