@@ -93,12 +93,8 @@ inline MaterialLevels material_levels(const FixedMaterial& fm) {
     const uint64_t u_end = kPowOne;
 #endif
     const uint64_t x = 2 * u_end << 8;  // (|d| as Q14)^2
-    uint64_t lo = 0, hi = 1ull << 20;
-    while (hi - lo > 1) {
-        const uint64_t mid = (lo + hi) / 2;
-        (mid * mid <= x ? lo : hi) = mid;
-    }
-    m.pow_end_d_q14 = static_cast<int32_t>(lo + 1);  // rounded up
+    const uint32_t root = isqrt64(x);
+    m.pow_end_d_q14 = static_cast<int32_t>((root < (1u << 20) ? root : (1u << 20) - 1) + 1);  // rounded up
     return m;
 }
 

@@ -132,13 +132,8 @@ inline VectorField vector_field(const FixedMesh& s, Vec3i from) {
     VectorField f;
     const int len = hi ? 64 - clz64(hi) : 0;
     f.shift = len > 15 ? len - 15 : 0;
-    // |from - centre| by bisection (once a frame), less the radius: the nearest the mesh gets.
-    uint64_t lo = 0, up = 1ull << 32;
-    while (up - lo > 1) {
-        const uint64_t mid = (lo + up) / 2;
-        (mid * mid <= d2 ? lo : up) = mid;
-    }
-    const int64_t nearest = static_cast<int64_t>(lo) - r;
+    // |from - centre| (once a frame), less the radius: the nearest the mesh gets.
+    const int64_t nearest = static_cast<int64_t>(isqrt64(d2)) - r;
     const int64_t eps = nearest > 0 ? ((static_cast<int64_t>(s.max_edge) << 14) + nearest - 1) / nearest : (1 << 14);
     f.eps_q14 = static_cast<uint32_t>(eps > (1 << 14) ? (1 << 14) : eps);
     return f;

@@ -61,6 +61,40 @@ TEST(MulHi, PartialProductsAreExact) {
     for (int i = 0; i < 1000000; ++i) check(rng(), rng());
 }
 
+// The whole 64-bit product from the partial products (ARMv6-M's umul_wide).
+TEST(MulHi, WideProductFromParts) {
+    std::mt19937 rng(6);
+    const uint32_t edges[] = {0u, 1u, 0xFFFFu, 0x10000u, 0x7FFFFFFFu, 0x80000000u, 0xFFFFFFFFu};
+    for (uint32_t a : edges)
+        for (uint32_t b : edges) ASSERT_EQ(qr::umul_wide_parts(a, b), uint64_t(a) * b) << a << " * " << b;
+    for (int i = 0; i < 1000000; ++i) {
+        const uint32_t a = rng(), b = rng();
+        ASSERT_EQ(qr::umul_wide_parts(a, b), uint64_t(a) * b) << a << " * " << b;
+        ASSERT_EQ(qr::umul_wide(a, b), uint64_t(a) * b);
+    }
+}
+
+// floor(sqrt(n)): r^2 <= n < (r + 1)^2 at the squares, one either side of
+// them, the ends of the range and at random over every magnitude.
+TEST(Isqrt, FloorOfTheRootEverywhere) {
+    auto check = [](uint64_t n) {
+        const uint64_t r = qr::isqrt64(n);
+        ASSERT_LE(r * r, n) << n;
+        ASSERT_TRUE(r == 0xFFFFFFFFu || (r + 1) * (r + 1) > n) << n;
+    };
+    for (uint64_t n = 0; n < 70000; ++n) check(n);
+    for (uint64_t r : {1ull, 2ull, 3ull, 255ull, 65535ull, 65536ull, 0x7FFFFFFFull, 0x80000000ull, 0xFFFFFFFFull}) {
+        check(r * r);
+        check(r * r - 1);
+        check(r * r + 1);
+    }
+    check(~0ull);
+    check(~0ull - 1);
+    std::mt19937_64 rng(7);
+    for (int i = 0; i < 200000; ++i) check(rng() >> (rng() % 64));
+    static_assert(qr::isqrt64(1ull << 62) == 1u << 31 && qr::isqrt64(99) == 9, "constexpr");
+}
+
 // The two-product form for a 16-bit operand (ARMv6-M) against the 64-bit
 // product: every b below 2^16 against edge values of a, and at random.
 TEST(MulHi, SixteenBitOperandInTwoProducts) {

@@ -3,16 +3,6 @@
 namespace qr {
 namespace {
 
-// Integer square root (floor) by bisection, for the constexpr table builds.
-constexpr uint64_t isqrt64(uint64_t n) {
-    uint64_t lo = 0, hi = 1ull << 32;
-    while (hi - lo > 1) {
-        const uint64_t mid = (lo + hi) / 2;
-        if (mid * mid <= n) lo = mid; else hi = mid;
-    }
-    return lo;
-}
-
 // Seeds of 1/sqrt(x), Q15, for x = v / 2^32 in [1/4, 1) by its top 8 bits
 // (v >> 24 in [64, 256)): at the centre of each interval. On ARMv6-M the
 // table is indexed by v >> 24 itself (its first 64 entries unused, 128 B),

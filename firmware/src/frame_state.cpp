@@ -74,8 +74,9 @@ bool facing_away(const Cluster& k, Vec3l eye) {
     }
     const int64_t lhs = static_cast<int64_t>(ad) - ((((2 * static_cast<int64_t>(k.radius)) >> s) + 2) << 14);
     if (lhs <= 0) return false;
-    return static_cast<uint64_t>(lhs) * static_cast<uint64_t>(lhs) >
-           static_cast<uint64_t>(k.cutoff) * k.cutoff * static_cast<uint64_t>(dd);
+    // lhs <= ad < 2^31 and cutoff^2 < 2^28: both sides are 32x32-bit products.
+    const uint32_t l = static_cast<uint32_t>(lhs);
+    return umul_wide(l, l) > umul_wide(k.cutoff * k.cutoff, dd);
 }
 
 bool begin_frame(const FixedScene& scene, const SceneGraph& graph, Shading shading, int width, int height,

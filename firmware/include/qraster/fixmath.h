@@ -93,6 +93,34 @@ inline uint32_t umul_hi(uint32_t a, uint32_t b) {
     return static_cast<uint32_t>((static_cast<uint64_t>(a) * b) >> 32);
 #endif
 }
+// a * b, the whole 64-bit product: on ARMv6-M umul_hi's four 16x16
+// products and one 32-bit one, where the plain product would be a call of
+// libgcc's 64x64 __aeabi_lmul.
+inline uint64_t umul_wide_parts(uint32_t a, uint32_t b) {
+    return (static_cast<uint64_t>(umul_hi_parts(a, b)) << 32) | (a * b);
+}
+inline uint64_t umul_wide(uint32_t a, uint32_t b) {
+#if defined(__ARM_ARCH_6M__)
+    return umul_wide_parts(a, b);
+#else
+    return static_cast<uint64_t>(a) * b;
+#endif
+}
+// floor(sqrt(n)), exact, digit by digit: shifts, adds and compares only (no
+// product: a bisection's 64-bit squares are libgcc calls on ARMv6-M).
+constexpr uint32_t isqrt64(uint64_t n) {
+    uint64_t root = 0, bit = uint64_t{1} << 62;
+    while (bit > n) bit >>= 2;
+    for (; bit; bit >>= 2) {
+        if (n >= root + bit) {
+            n -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+    }
+    return static_cast<uint32_t>(root);
+}
 // umul_hi for b < 2^16 (the caller's bound): two products on ARMv6-M.
 inline uint32_t umul_hi_u16(uint32_t a, uint32_t b) {
 #if defined(__ARM_ARCH_6M__)
