@@ -2,7 +2,8 @@
 set(QR_CORE_FLAGS -Wall -Wextra -Wdouble-promotion -Wfloat-conversion $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
 
 # Format-independent math: fixed point, frames, clipping.
-add_library(qraster_core STATIC src/fixmath.cpp src/frame.cpp src/clip.cpp src/vertex.cpp src/setup.cpp src/workspace.cpp src/frame_state.cpp)
+add_library(qraster_core STATIC src/fixmath.cpp src/frame.cpp src/clip.cpp src/vertex.cpp src/setup.cpp src/workspace.cpp src/frame_state.cpp
+            src/pixel_queue.cpp)
 target_include_directories(qraster_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR})
 target_include_directories(qraster_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(qraster_core PRIVATE ${QR_CORE_FLAGS})

@@ -7,6 +7,7 @@
 
 #include "frame_state.h"
 #include "kept.h"
+#include "pixel_queue.h"
 #include "qraster/clip.h"
 #include "setup.h"
 #include "shaders_cpp/diffuse.h"
@@ -33,6 +34,29 @@ struct LazyAttributes {
 template <class S>
 struct LazyAttributes<S, decltype(void(S::kLazyAttributes))> {
     static constexpr bool value = S::kLazyAttributes;
+};
+
+// A set-up triangle in the pixel core's ring (pixel_queue.h): all that
+// traverse<F> reads, copied (the producer's own copies change: a kept
+// triangle is clipped to the next strip's rows in place).
+template <class F, class P>
+struct QueuedTriangle {
+    pixel_queue::Header h;
+    Target* target;
+    const Uniforms* u;
+    raster::Setup s;
+    raster::Corner c[3];
+    raster::Plane depth;
+    typename F::Const k;
+    P planes[F::kVaryings > 0 ? F::kVaryings : 1];
+
+    static void draw(uint8_t* entry, PixelQueue& q) {
+        const QueuedTriangle& e = *reinterpret_cast<const QueuedTriangle*>(entry);
+        RenderStats st;  // traverse adds to these two only
+        st.fragments = 0, st.shaded = 0;
+        raster::traverse<F>(e.s, e.c, e.depth, e.planes, e.k, *e.u, *e.target, st);
+        q.fragments += st.fragments, q.shaded += st.shaded;
+    }
 };
 
 template <class Shader>
@@ -64,6 +88,7 @@ struct FrameJob {
     uint8_t* kept_next = nullptr;
     uint32_t keep_tag = 0;
     uint32_t triangles_before = 0;  // the earlier objects' triangles (triangle numbers over all objects)
+    PixelQueue* pixels = nullptr;   // the pixel core's ring, or null: this core draws the pixels
     // The cache slot of record id: id mod capacity, a mask for a power of two
     // (ARMv6-M has no divider: a modulo there is a call of libgcc's __udivsi3).
     uint32_t mask = (capacity & (capacity - 1)) == 0 ? capacity - 1 : 0;
@@ -319,13 +344,31 @@ struct FrameJob {
             if constexpr (F::kPrecise) {
                 // Their starts move with the box's first row (setup.h: PrecisePlane).
                 for (int j = 0; j < F::kVaryings; ++j) k.v.precise[j].start += dy * k.v.precise[j].gy;
-                raster::traverse<F>(k.s, k.c, k.depth, k.v.precise, const_of<V>(k.tri), u, target, st);
+                pixels_of<F>(k.s, k.c, k.depth, k.v.precise, const_of<V>(k.tri));
             } else {
                 (void)dy;
-                raster::traverse<F>(k.s, k.c, k.depth, k.v.plane, const_of<V>(k.tri), u, target, st);
+                pixels_of<F>(k.s, k.c, k.depth, k.v.plane, const_of<V>(k.tri));
             }
             QR_PROFILE(kStageSetup);
         }
+    }
+
+    // Stage 4 for a set-up triangle: here, or on the pixel core.
+    template <class F, class P>
+    void pixels_of(const raster::Setup& s, const raster::Corner* c, const raster::Plane& depth, const P* planes,
+                   const typename F::Const& k) {
+        if (!pixels) return raster::traverse<F>(s, c, depth, planes, k, u, target, st);
+        using E = QueuedTriangle<F, P>;
+        static_assert(sizeof(E) <= PixelQueue::kSlotBytes, "PixelQueue::kSlotBytes holds the largest triangle");
+        static_assert(alignof(E) <= 8, "the ring's entries are 8-byte aligned");
+        E& e = *new (pixel_queue::next_free(*pixels)) E;
+        e.h.draw = &E::draw, e.target = &target, e.u = &u;
+        e.s = s;
+        for (int j = 0; j < 3; ++j) e.c[j] = c[j];
+        e.depth = depth;
+        e.k = k;
+        for (int j = 0; j < F::kVaryings; ++j) e.planes[j] = planes[j];
+        pixel_queue::put(*pixels);
     }
 
     template <bool kKeep, int V>
@@ -341,13 +384,13 @@ struct FrameJob {
                 for (int j = 0; j < F::kVaryings; ++j)
                     planes[j] = raster::make_precise_plane(s, corners.v[0][j], corners.v[1][j], corners.v[2][j]);
                 QR_PROFILE(kStagePixel);
-                raster::traverse<F>(s, c, depth, planes, const_of<V>(tri), u, target, st);
+                pixels_of<F>(s, c, depth, planes, const_of<V>(tri));
             } else {
                 raster::Plane local[F::kVaryings > 0 ? F::kVaryings : 1];
                 raster::Plane* const planes = kKeep ? keep->v.plane : local;
                 plane_groups<F>(s, corners, planes, Int<0>());
                 QR_PROFILE(kStagePixel);
-                raster::traverse<F>(s, c, depth, planes, const_of<V>(tri), u, target, st);
+                pixels_of<F>(s, c, depth, planes, const_of<V>(tri));
             }
             QR_PROFILE(kStageSetup);
         }
@@ -456,7 +499,7 @@ inline void tighten_rows(int16_t r[2], int32_t y_lo, int32_t y_hi) {
 }
 
 template <class Shader>
-void render_with(const FixedScene& scene, FrameState& fs, Target& t, Workspace& w, RenderStats& st) {
+void render_with(const FixedScene& scene, FrameState& fs, Target& t, Workspace& w, RenderStats& st, PixelQueue* q) {
     const RecordArea a = record_area(scene, fs.shading, w);
     const int lo = t.row0, hi = t.row0 + target_rows(t);
     const bool track_rows = lo > 0 || hi < t.height;
@@ -472,6 +515,7 @@ void render_with(const FixedScene& scene, FrameState& fs, Target& t, Workspace& 
         f.kept_of = a.kept_of;
         f.kept_next = &fs.kept_next;
         f.triangles_before = triangles_before;
+        f.pixels = q;
         triangles_before += mesh.triangle_count;
         int16_t* rows = fs.rows() + 2 * os.first_row_entry;
         // The triangles of the clusters whose rows the strip misses are
@@ -534,6 +578,10 @@ void clear_target(Target& t, pixel_t background) {
 }
 
 bool render_rows(const FixedScene& scene, Target& target, Workspace& work, RenderStats* stats) {
+    return render_rows(scene, target, work, stats, nullptr);
+}
+
+bool render_rows(const FixedScene& scene, Target& target, Workspace& work, RenderStats* stats, PixelQueue* q) {
     FrameState& fs = *static_cast<FrameState*>(work.memory);
     if (fs.magic != kFrameReady || fs.objects != scene.mesh_count || target.width != fs.width ||
         target.height != fs.height ||
@@ -545,10 +593,11 @@ bool render_rows(const FixedScene& scene, Target& target, Workspace& work, Rende
     RenderStats& st = stats ? *stats : local;
     st = RenderStats{};
     switch (fs.shading) {
-        case Shading::diffuse: render_with<DiffuseShader>(scene, fs, target, work, st); break;
-        case Shading::gouraud: render_with<GouraudShader>(scene, fs, target, work, st); break;
-        case Shading::phong: render_with<PhongShader>(scene, fs, target, work, st); break;
+        case Shading::diffuse: render_with<DiffuseShader>(scene, fs, target, work, st, q); break;
+        case Shading::gouraud: render_with<GouraudShader>(scene, fs, target, work, st, q); break;
+        case Shading::phong: render_with<PhongShader>(scene, fs, target, work, st, q); break;
     }
+    if (q) pixel_queue::drain(*q, st);  // the strip's pixels are all drawn
     QR_PROFILE(kStageFrame);
     return true;
 }

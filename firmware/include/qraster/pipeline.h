@@ -72,7 +72,34 @@ uint32_t workspace_strip_bytes_all_modes(const FixedScene& scene);
 bool begin_frame(const FixedScene& scene, const SceneGraph& graph, Shading shading, int width, int height,
                  Workspace& work);
 
+// The pixel stage (traverse.h: spans, the depth test, the fragment programs,
+// the store) on a second core, e.g. the RP2040's other Cortex-M0+: render_rows
+// puts each triangle it has set up into this ring, in caller memory shared by
+// both cores, and the other core draws them in order (draw_queued); render_rows
+// returns once all are drawn. The same pixels, bit for bit, as one core
+// drawing them (tests/test_pixel_queue.cpp). The two cores share only the
+// ring's entries and the target's pixels, which the pixel core alone writes.
+struct PixelQueue {
+    static constexpr uint32_t kSlots = 8;        // a power of two
+    static constexpr uint32_t kSlotBytes = 512;  // the largest set-up triangle (pixel_queue.h checks)
+    uint32_t head;               // triangles put, by render_rows's core
+    uint32_t tail;               // triangles drawn, by the pixel core
+    uint32_t fragments, shaded;  // the pixel core's counts, taken by render_rows
+    // How a core waits for the other (a full ring, an empty one, the last
+    // triangles of a strip): null, a WFE on Arm (every put and every drawn
+    // triangle is a SEV) or nothing elsewhere; a host test gives a thread yield.
+    void (*wait)();
+    alignas(8) uint8_t slot[kSlots][kSlotBytes];
+};
+// Empties q for a start (both cores idle).
+void reset_pixel_queue(PixelQueue& q);
+// The pixel core's side: draws every triangle put and not yet drawn and
+// returns how many; its loop is `for (;;) if (!draw_queued(q)) wait`.
+uint32_t draw_queued(PixelQueue& q);
+
 inline namespace QR_FORMAT_NAMESPACE {
+// render_rows with the pixel stage on the core that runs draw_queued on q.
+bool render_rows(const FixedScene& scene, Target& target, Workspace& work, RenderStats* stats, PixelQueue* q);
 // Draws the rows the target holds (its strip, or the whole frame) of the
 // frame begin_frame started in `work`; strips may come in any order, and
 // together give the whole frame's pixels bit for bit. The target is not
