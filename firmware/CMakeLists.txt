@@ -1,6 +1,18 @@
 # The integer core: what runs on the device. No float, no heap, no exceptions.
 set(QR_CORE_FLAGS -Wall -Wextra -Wdouble-promotion -Wfloat-conversion $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
 
+# The pixel stage on a second core (pipeline.h: PixelQueue): compiled into
+# render_rows for the RP2040, whose second core draws, and the host
+# (tests/test_pixel_queue.cpp); elsewhere render_rows draws every pixel
+# itself. Unused but compiled in, its test in the triangle path changed GCC's
+# inlining there: mps2 M0 gouraud +42 k instructions a frame (mcu-profile).
+if(NOT QR_BARE_METAL OR QR_BOARD STREQUAL "rp2040-pico")
+  set(qr_pixel_queue_default ON)
+else()
+  set(qr_pixel_queue_default OFF)
+endif()
+option(QR_PIXEL_QUEUE "render_rows can hand the pixel stage to a second core (PixelQueue)" ${qr_pixel_queue_default})
+
 # Format-independent math: fixed point, frames, clipping.
 add_library(qraster_core STATIC src/fixmath.cpp src/frame.cpp src/clip.cpp src/vertex.cpp src/setup.cpp src/workspace.cpp src/frame_state.cpp
             src/pixel_queue.cpp)
@@ -26,7 +38,7 @@ endif()
 foreach(fmt IN LISTS QR_PIPELINE_FORMATS)
   string(TOLOWER ${fmt} lower)
   add_library(qraster_pipeline_${lower} STATIC src/pipeline.cpp)
-  target_compile_definitions(qraster_pipeline_${lower} PRIVATE QR_PIXEL_FORMAT=QR_FMT_${fmt})
+  target_compile_definitions(qraster_pipeline_${lower} PRIVATE QR_PIXEL_FORMAT=QR_FMT_${fmt} QR_PIXEL_QUEUE=$<BOOL:${QR_PIXEL_QUEUE}>)
   target_compile_options(qraster_pipeline_${lower} PRIVATE ${QR_CORE_FLAGS})
   target_link_libraries(qraster_pipeline_${lower} PUBLIC qraster_core)
 endforeach()

@@ -88,7 +88,11 @@ struct FrameJob {
     uint8_t* kept_next = nullptr;
     uint32_t keep_tag = 0;
     uint32_t triangles_before = 0;  // the earlier objects' triangles (triangle numbers over all objects)
-    PixelQueue* pixels = nullptr;   // the pixel core's ring, or null: this core draws the pixels
+#if QR_PIXEL_QUEUE
+    PixelQueue* pixels = nullptr;  // the pixel core's ring, or null: this core draws the pixels
+#else
+    static constexpr PixelQueue* pixels = nullptr;  // (firmware/CMakeLists.txt: QR_PIXEL_QUEUE)
+#endif
     // The cache slot of record id: id mod capacity, a mask for a power of two
     // (ARMv6-M has no divider: a modulo there is a call of libgcc's __udivsi3).
     uint32_t mask = (capacity & (capacity - 1)) == 0 ? capacity - 1 : 0;
@@ -515,7 +519,11 @@ void render_with(const FixedScene& scene, FrameState& fs, Target& t, Workspace& 
         f.kept_of = a.kept_of;
         f.kept_next = &fs.kept_next;
         f.triangles_before = triangles_before;
+#if QR_PIXEL_QUEUE
         f.pixels = q;
+#else
+        (void)q;
+#endif
         triangles_before += mesh.triangle_count;
         int16_t* rows = fs.rows() + 2 * os.first_row_entry;
         // The triangles of the clusters whose rows the strip misses are

@@ -98,7 +98,9 @@ void reset_pixel_queue(PixelQueue& q);
 uint32_t draw_queued(PixelQueue& q);
 
 inline namespace QR_FORMAT_NAMESPACE {
-// render_rows with the pixel stage on the core that runs draw_queued on q.
+// render_rows with the pixel stage on the core that runs draw_queued on q
+// (in builds with QR_PIXEL_QUEUE, firmware/CMakeLists.txt; without it, or
+// with a null q, render_rows draws every pixel itself).
 bool render_rows(const FixedScene& scene, Target& target, Workspace& work, RenderStats* stats, PixelQueue* q);
 // Draws the rows the target holds (its strip, or the whole frame) of the
 // frame begin_frame started in `work`; strips may come in any order, and
