@@ -405,6 +405,20 @@ elseif(QR_BOARD STREQUAL "rp2040-pico")
   # A firmware that faults at once: the harness must name it, the PC and the cycle.
   qr_firmware(qraster_pico_fault ${ld} ${boot2_dir}/boot2_crc.S rp2040-pico/fault.cpp)
   add_dependencies(qraster_pico_fault qr_pico_boot2)
+  # Core 1 (rp2040-pico/core1.h): a device test of both cores, and core 1
+  # going wrong after its launch (an undefined instruction; an access to the
+  # PPB; its entry returning while core 0 waits for it).
+  qr_firmware(qraster_pico_core1_test ${ld} ${boot2_dir}/boot2_crc.S rp2040-pico/core1_test.cpp
+    rp2040-pico/core1.cpp rp2040-pico/pico_board.cpp)
+  qr_firmware(qraster_pico_core1_fault ${ld} ${boot2_dir}/boot2_crc.S rp2040-pico/core1_fault.cpp rp2040-pico/core1.cpp)
+  qr_firmware(qraster_pico_core1_ppb ${ld} ${boot2_dir}/boot2_crc.S rp2040-pico/core1_fault.cpp rp2040-pico/core1.cpp)
+  target_compile_definitions(qraster_pico_core1_ppb PRIVATE QR_CORE1_FAULT=1)
+  qr_firmware(qraster_pico_core1_lockup ${ld} ${boot2_dir}/boot2_crc.S rp2040-pico/core1_fault.cpp rp2040-pico/core1.cpp)
+  target_compile_definitions(qraster_pico_core1_lockup PRIVATE QR_CORE1_FAULT=2)
+  foreach(t qraster_pico_core1_test qraster_pico_core1_fault qraster_pico_core1_ppb qraster_pico_core1_lockup)
+    target_include_directories(${t} PRIVATE rp2040-pico)
+    add_dependencies(${t} qr_pico_boot2)
+  endforeach()
   # The image for a real Pico: copy qraster_pico.uf2 onto the RPI-RP2 drive.
   add_custom_command(TARGET qraster_pico POST_BUILD
     COMMAND ${QR_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/pico/uf2.py elf $<TARGET_FILE:qraster_pico> -o ${CMAKE_CURRENT_BINARY_DIR}/qraster_pico.uf2
@@ -430,6 +444,30 @@ elseif(QR_BOARD STREQUAL "rp2040-pico")
     COMMAND ${pico_run} $<TARGET_FILE:qraster_pico_fault> --capture ${QR_TEST_DIR}/pico_fault/capture.qrcap)
   set_tests_properties(firmware.pico.fault_named PROPERTIES FAIL_REGULAR_EXPRESSION "exited 0"
     PASS_REGULAR_EXPRESSION "qraster_pico_fault.elf: .*fault.* at PC 0x1[0-9a-f]+.* after [0-9]+ cycles")
+  # (g) Both cores: core 1 launched, its checksum of half the buffer, the FIFOs
+  # both ways; the line carries the cycles of the work on one core and on two
+  # (the firmware requires 450..550 per mille and prints result=ok only if
+  # every check passed; a harness error line, "/ELF: ...", fails the test).
+  # The harness's frames 0 (one core) and 1 (two): core 1 asleep in frame 0,
+  # busy 100000..199999 cycles in frame 1 (half the one-core work).
+  add_test(NAME firmware.pico.core1
+    COMMAND ${QR_NODE} ${PROJECT_SOURCE_DIR}/tools/pico/run.mjs $<TARGET_FILE:qraster_pico_core1_test> --no-panel
+            --report ${QR_TEST_DIR}/pico_core1/report.txt --uart ${QR_TEST_DIR}/pico_core1/uart.txt)
+  set_tests_properties(firmware.pico.core1 PROPERTIES FAIL_REGULAR_EXPRESSION "/qraster_pico_core1_test\\.elf: "
+    PASS_REGULAR_EXPRESSION "core1 launched_cycle=[0-9]+ busy_cycles=[0-9]+ .*qraster-pico core1-test cpu0=0 cpu1=1 words=16384 one_core_cycles=[0-9]+ two_core_cycles=[0-9]+ permille=(4[5-9][0-9]|5[0-4][0-9]|550) sums=ok echo=16/16 fifo_flags=ok result=ok\nframe 0 phase=one_core [^\n]* core1_busy_cycles=0\nframe 1 phase=two_cores [^\n]* core1_busy_cycles=1[0-9][0-9][0-9][0-9][0-9]\n")
+  file(MAKE_DIRECTORY ${QR_TEST_DIR}/pico_core1)
+  add_test(NAME firmware.pico.core1_fault_named
+    COMMAND ${pico_run} $<TARGET_FILE:qraster_pico_core1_fault> --no-panel)
+  set_tests_properties(firmware.pico.core1_fault_named PROPERTIES FAIL_REGULAR_EXPRESSION "exited 0"
+    PASS_REGULAR_EXPRESSION "qraster_pico_core1_fault.elf: core 1 fault: UDF [^\n]* at PC 0x1[0-9a-f]+ [^\n]*core1_main[^\n]* after [0-9]+ cycles")
+  add_test(NAME firmware.pico.core1_ppb_named
+    COMMAND ${pico_run} $<TARGET_FILE:qraster_pico_core1_ppb> --no-panel)
+  set_tests_properties(firmware.pico.core1_ppb_named PROPERTIES FAIL_REGULAR_EXPRESSION "exited 0"
+    PASS_REGULAR_EXPRESSION "qraster_pico_core1_ppb.elf: core 1 fault: access to 0xe000e018 in the PPB [^\n]* at PC 0x1[0-9a-f]+ [^\n]* after [0-9]+ cycles")
+  add_test(NAME firmware.pico.core1_lockup_named
+    COMMAND ${pico_run} $<TARGET_FILE:qraster_pico_core1_lockup> --no-panel)
+  set_tests_properties(firmware.pico.core1_lockup_named PROPERTIES FAIL_REGULAR_EXPRESSION "exited 0"
+    PASS_REGULAR_EXPRESSION "qraster_pico_core1_lockup.elf: lockup: WFE with no interrupt or event that could wake it at PC 0x1[0-9a-f]+ [^\n]*fifo_pop_blocking[^\n]* after [0-9]+ cycles")
   add_test(NAME firmware.pico.budget_named
     COMMAND ${pico_run} $<TARGET_FILE:qraster_pico> --max-cycles 2000000 --capture ${QR_TEST_DIR}/pico_budget/capture.qrcap)
   set_tests_properties(firmware.pico.budget_named PROPERTIES FAIL_REGULAR_EXPRESSION "exited 0"

@@ -385,6 +385,7 @@ const launchCore1 = (entry) => {
 const core1Runs = () => c1.state === C1_RUNNING && !core1.waiting;
 // One instruction of core 1 (faults are noted, the loop stops on them).
 const stepCore1 = () => {
+  const pc0 = pcNow;  // (core 0's, for its error lines; a fault of core 1 keeps its own PC)
   executing = 1;
   pcNow = core1.PC;
   if (pcNow < ROM_END) {
@@ -398,6 +399,7 @@ const stepCore1 = () => {
     if (core1.IPSR !== 0) noted(`fault: exception ${core1.IPSR} entered (core 1 takes no exceptions in this model)`);
   }
   executing = 0;
+  pcNow = pc0;
 };
 fifoChanged();  // reset: the ROM drains its RX FIFO and sends 0
 
@@ -474,7 +476,8 @@ const onPin = () => {
     const b = Buffer.alloc(4);
     b.writeUInt32LE(framesSent);
     records.push(['F', b]);
-    if (framesSent < frames.length) (frames[framesSent].sent = now), (frames[framesSent].bytes = sentBytes - bytesAtSent);
+    if (framesSent < frames.length)
+      (frames[framesSent].sent = now), (frames[framesSent].bytes = sentBytes - bytesAtSent), (frames[framesSent].c1Sent = c1.busy);
     else error(`GP27 marked frame ${framesSent} sent before GP28 started it`);
     ++framesSent;
     bytesAtSent = sentBytes;
@@ -614,7 +617,7 @@ for (let i = 0; i < frames.length; ++i) {
   const f = frames[i];
   const end = i + 1 < frames.length ? frames[i + 1].start : f.sent;
   const busEnd = i + 1 < frames.length ? frames[i + 1].busStart : busCycles;
-  const c1End = i + 1 < frames.length ? frames[i + 1].c1Busy : c1.busy;
+  const c1End = i + 1 < frames.length ? frames[i + 1].c1Busy : (f.c1Sent ?? c1.busy);  // (the last frame: to its end)
   const period = end - f.start, bus = busEnd - f.busStart;
   out.push(`frame ${i} ${uartFrames.get(i) ?? 'NO UART LINE'} render_cycles=${f.render} period_cycles=${period} ` +
            `bus_cycles=${bus} sent_cycle=${f.sent} sent_bytes=${f.bytes ?? -1} fps=${(mcu.clkSys / period).toFixed(2)} bus_util=${((100 * bus) / period).toFixed(1)}` +

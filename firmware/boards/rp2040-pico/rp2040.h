@@ -39,6 +39,13 @@ constexpr uint32_t kIoBank0 = 0x40014000;
 inline constexpr uint32_t gpio_ctrl(int pin) { return kIoBank0 + 0x04 + 8u * static_cast<uint32_t>(pin); }
 constexpr uint32_t kFuncSpi = 1, kFuncUart = 2, kFuncSio = 5;
 constexpr uint32_t kSio = 0xD0000000, kSioOutSet = 0x14, kSioOutClr = 0x18, kSioOutXor = 0x1C, kSioOeSet = 0x24;
+// SIO, per core (datasheet 2.3.1): CPUID reads 0 on core 0, 1 on core 1; the
+// inter-core FIFOs (2.3.1.3), 8 x 32 bits each way: FIFO_WR pushes to the
+// other core, FIFO_RD pops what it sent; FIFO_ST: VLD (RX has data), RDY (TX
+// has room), WOF (TX written while full), ROE (RX read while empty); a write
+// to FIFO_ST clears WOF and ROE.
+constexpr uint32_t kSioCpuid = 0x000, kSioFifoSt = 0x050, kSioFifoWr = 0x054, kSioFifoRd = 0x058;
+constexpr uint32_t kSioFifoVld = 1u << 0, kSioFifoRdy = 1u << 1, kSioFifoWof = 1u << 2, kSioFifoRoe = 1u << 3;
 
 // SPI1 (an ARM PL022).
 constexpr uint32_t kSpi1 = 0x40040000, kSspCr0 = 0x0, kSspCr1 = 0x4, kSspDr = 0x8, kSspSr = 0xC, kSspCpsr = 0x10,
@@ -59,8 +66,10 @@ constexpr uint32_t kUart0 = 0x40034000, kUartDr = 0x0, kUartFr = 0x18, kUartIbrd
                    kUartLcrH = 0x2C, kUartCr = 0x30;
 constexpr uint32_t kUartFrTxff = 1u << 5, kUartFrBusy = 1u << 3;
 
-// Cortex-M0+ system control block.
+// Cortex-M0+ system control block and SysTick (each core has its own).
 constexpr uint32_t kScbVtor = 0xE000ED08;
+constexpr uint32_t kSystCsr = 0xE000E010, kSystRvr = 0xE000E014, kSystCvr = 0xE000E018;
+constexpr uint32_t kSystEnable = 1u << 0, kSystClkCpu = 1u << 2;  // CSR: count, from the processor clock
 constexpr uint32_t kNvicIser = 0xE000E100;  // a 1 enables the IRQ of its bit
 
 }  // namespace rp2040
