@@ -394,10 +394,18 @@ elseif(QR_BOARD STREQUAL "rp2040-pico")
   set(update 0)
   foreach(t ${QR_PICO_ELFS})
     qr_firmware(${t} ${ld} ${boot2_dir}/boot2_crc.S rp2040-pico/main.cpp rp2040-pico/pico_spi.cpp
+      rp2040-pico/core1.cpp rp2040-pico/pico_board.cpp
       ${PROJECT_SOURCE_DIR}/firmware/display/mipi_dcs.cpp ${PROJECT_SOURCE_DIR}/firmware/display/panels.cpp
       ${PROJECT_SOURCE_DIR}/firmware/display/partial.cpp ${gen}.cpp)
     target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/pico_scene rp2040-pico)
-    target_compile_definitions(${t} PRIVATE QR_STRIP_ROWS=${QR_PICO_STRIP_ROWS} QR_PICO_UPDATE=${update})
+    # Full updates draw the pixels on the second core (main.cpp, QR_PICO_CORES);
+    # the partial ones' previous frame leaves no room for its ring and stack.
+    if(update EQUAL 0)
+      set(cores 2)
+    else()
+      set(cores 1)
+    endif()
+    target_compile_definitions(${t} PRIVATE QR_STRIP_ROWS=${QR_PICO_STRIP_ROWS} QR_PICO_UPDATE=${update} QR_PICO_CORES=${cores})
     target_link_libraries(${t} PRIVATE qraster_pipeline_rgb565_noprof qraster_shaders)
     add_dependencies(${t} qr_pico_boot2)
     math(EXPR update "${update} + 1")

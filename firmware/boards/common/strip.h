@@ -11,12 +11,13 @@
 #include "profile.h"
 #include "qraster/pipeline.h"
 
+// With `pixels`, the pixel stage runs on the core that draws that queue (pipeline.h).
 inline bool render_strip(const qr::FixedScene& scene, qr::Target& strip, qr::Workspace& work, qr::RenderStats& total,
-                         uint32_t* ticks) {
+                         uint32_t* ticks, qr::PixelQueue* pixels = nullptr) {
     qr::RenderStats st{};
     qr::clear_target(strip, qr::pixel_t{});
     const uint32_t t0 = ticks ? qr_ticks_now() : 0;
-    const bool drawn = qr::render_rows(scene, strip, work, &st);
+    const bool drawn = qr::render_rows(scene, strip, work, &st, pixels);
     if (ticks) *ticks += qr_ticks_since(t0);
     total.shaded += st.shaded, total.fragments += st.fragments, total.triangles = st.triangles;
     total.rasterized += st.rasterized, total.culled += st.culled, total.clipped += st.clipped;

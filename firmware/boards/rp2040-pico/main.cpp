@@ -24,6 +24,8 @@
 // After the last frame a line per frame and a summary go out on UART0 (GP0,
 // 115200 8N1); "qraster-pico: done failures=0" ends a good run. Then it idles.
 #include "board.h"
+#include "core1.h"
+#include "pico_board.h"
 #include "pico_spi.h"
 #include "qraster/display/mipi_dcs.h"
 #include "qraster/display/panels.h"
@@ -39,6 +41,9 @@
 #ifndef QR_PICO_UPDATE
 #define QR_PICO_UPDATE 0
 #endif
+#ifndef QR_PICO_CORES
+#define QR_PICO_CORES 2
+#endif
 
 using namespace rp2040;
 
@@ -48,7 +53,7 @@ constexpr int kW = qr_scene::kWidth, kH = qr_scene::kHeight;
 static_assert(sizeof(qr::pixel_t) == 2, "the Pico firmware renders RGB565");
 constexpr int kStripRows = QR_STRIP_ROWS;
 static_assert(kStripRows >= 1 && kStripRows <= kH, "QR_STRIP_ROWS: 1 to the frame height");
-constexpr int kPinUartTx = 0, kPinRender = 26, kPinFrameSent = 27, kPinFrameStart = 28;
+constexpr int kPinRender = 26, kPinFrameSent = 27, kPinFrameStart = 28;
 
 // Two colour strips (one renders while DMA sends the other), one depth
 // strip, a vertex record per vertex, and for partial updates the previous
@@ -67,6 +72,25 @@ bool g_prev_valid = false;
 // leaves no room for them (docs/firmware.md's RAM table).
 constexpr uint32_t kWorkBytes = kPartial ? qr_scene::kWorkspaceBytes : qr_scene::kStripWorkspaceBytes;
 alignas(8) uint32_t g_work[kWorkBytes / 4];
+// The second core draws the pixels (pipeline.h, PixelQueue): each strip's
+// triangles, set up here, go to it through the ring; it waits in WFE for
+// the next (every put is a SEV), on its own stack.
+static_assert(QR_PICO_CORES == 1 || QR_PICO_CORES == 2, "QR_PICO_CORES: 1 or 2");
+constexpr bool kTwoCores = QR_PICO_CORES == 2;
+qr::PixelQueue g_pixels;
+constexpr uint32_t kCore1StackWords = 1024;
+constexpr uint32_t kCore1StackFill = 0x5A5A5A5Au;
+alignas(8) uint32_t g_core1_stack[kTwoCores ? kCore1StackWords : 1];
+void core1_main() {
+    for (;;)
+        if (!qr::draw_queued(g_pixels)) __asm volatile("wfe");
+}
+// Bytes of core 1's stack ever written (its fill overwritten from the top down).
+uint32_t core1_stack_used() {
+    uint32_t i = 0;
+    while (i < kCore1StackWords && g_core1_stack[i] == kCore1StackFill) ++i;
+    return 4 * (kCore1StackWords - i);
+}
 uint8_t g_scratch[32];  // the DCS driver's big-endian buffer (commands only: pixels go by DMA)
 pico::Spi1Transport g_spi;
 qr::display::DcsPanel* g_panel = nullptr;
@@ -95,65 +119,9 @@ void sio_out(int pin) {
     reg(gpio_ctrl(pin)) = kFuncSio;
 }
 
-// 12 MHz crystal -> clk_ref; PLL_SYS 12 MHz x 125 = 1500 MHz VCO, / 6 / 2 =
-// 125 MHz -> clk_sys; clk_peri = clk_sys; the TIMER ticks every 12 clk_ref.
-void clock_init() {
-    reg(kXosc + kXoscCtrl) = kXoscRange1To15MHz;
-    reg(kXosc + kXoscStartup) = 47;  // ~1 ms: (12 MHz / 1000 + 128) / 256
-    reg(kXosc + kSet + kXoscCtrl) = kXoscEnable;
-    while (!(reg(kXosc + kXoscStatus) & kXoscStable)) {
-    }
-    reg(kClocks + kClkRefCtrl) = kClkRefSrcXosc;
-    while (!(reg(kClocks + kClkRefSelected) & (1u << kClkRefSrcXosc))) {
-    }
-    // clk_sys from clk_ref while the PLL starts (the glitchless mux).
-    reg(kClocks + kClr + kClkSysCtrl) = kClkSysSrcAux;
-    while (!(reg(kClocks + kClkSysSelected) & 1u)) {
-    }
-    reg(kResets + kSet + kResetReset) = kResetPllSys;
-    reg(kResets + kClr + kResetReset) = kResetPllSys;
-    while (!(reg(kResets + kResetDone) & kResetPllSys)) {
-    }
-    reg(kPllSys + kPllCs) = 1;  // REFDIV 1
-    reg(kPllSys + kPllFbdiv) = 125;
-    reg(kPllSys + kClr + kPllPwr) = kPllPwrPd | kPllPwrVcoPd;
-    while (!(reg(kPllSys + kPllCs) & kPllLock)) {
-    }
-    reg(kPllSys + kPllPrim) = (6u << 16) | (2u << 12);
-    reg(kPllSys + kClr + kPllPwr) = kPllPwrPostdivPd;
-    reg(kClocks + kClkSysDiv) = 1u << 8;
-    reg(kClocks + kClkSysCtrl) = kClkSysAuxPllSys;  // AUXSRC = PLL_SYS, SRC still clk_ref
-    reg(kClocks + kSet + kClkSysCtrl) = kClkSysSrcAux;
-    while (!(reg(kClocks + kClkSysSelected) & 2u)) {
-    }
-    reg(kClocks + kClkPeriCtrl) = kClkPeriEnable | kClkPeriAuxClkSys;
-    reg(kWatchdog + kWatchdogTick) = kWatchdogTickEnable | 12;
-}
-
-void uart_init() {
-    reg(kResets + kClr + kResetReset) = kResetUart0 | kResetIoBank0 | kResetPadsBank0 | kResetTimer;
-    const uint32_t blocks = kResetUart0 | kResetIoBank0 | kResetPadsBank0 | kResetTimer;
-    while ((reg(kResets + kResetDone) & blocks) != blocks) {
-    }
-    // 125 MHz / (16 x 115200) = 67.817: IBRD 67, FBRD round(0.817 x 64) = 52.
-    reg(kUart0 + kUartIbrd) = 67;
-    reg(kUart0 + kUartFbrd) = 52;
-    reg(kUart0 + kUartLcrH) = (3u << 5) | (1u << 4);  // 8 bits, FIFOs on
-    reg(kUart0 + kUartCr) = (1u << 0) | (1u << 8);     // UARTEN, TXE
-    reg(gpio_ctrl(kPinUartTx)) = kFuncUart;
-}
-
-void uart_puts(const char* s) {
-    for (; *s; ++s) {
-        while (reg(kUart0 + kUartFr) & kUartFrTxff) {
-        }
-        reg(kUart0 + kUartDr) = static_cast<uint8_t>(*s);
-    }
-}
-
 void uart_line(Text& t) {
     t << "\n";
-    uart_puts(t.c_str());
+    pico::uart_puts(t.c_str());
     t.clear();
 }
 
@@ -280,7 +248,8 @@ bool render_and_send(const qr::SceneGraph& graph, qr::Shading mode, int frame, F
         }
         qr::Target strip{kW, kH, color, g_strip_depth, row0, rows};
         sio_set(kPinRender);
-        drawn = render_strip(qr_scene::kScene, strip, work, log.stats, nullptr);  // timed by the harness (GP26)
+        drawn = render_strip(qr_scene::kScene, strip, work, log.stats, nullptr,  // timed by the harness (GP26)
+                             kTwoCores ? &g_pixels : nullptr);
         if (!drawn) {
             sio_clr(kPinRender);
             break;
@@ -310,16 +279,21 @@ bool render_and_send(const qr::SceneGraph& graph, qr::Shading mode, int frame, F
 
 }  // namespace
 
-extern "C" void qr_board_fault(void) { uart_puts("qraster-pico: fault\n"); }
+extern "C" void qr_board_fault(void) { pico::uart_puts("qraster-pico: fault\n"); }
 
 int main() {
-    clock_init();
-    uart_init();
+    pico::clock_init();
+    pico::uart_init();
     sio_out(kPinRender);
     sio_out(kPinFrameSent);
     sio_out(kPinFrameStart);
     g_spi.init();
     irq_init();
+    if (kTwoCores) {
+        qr::reset_pixel_queue(g_pixels);
+        for (uint32_t& w : g_core1_stack) w = kCore1StackFill;
+        pico::launch_core1(core1_main, g_core1_stack + kCore1StackWords);
+    }
 
     Text t;
     const uint32_t need =
@@ -364,13 +338,17 @@ int main() {
     }
     const bool stack_ok = qr_stack_used() < qr_stack_size();
     failures += !stack_ok;
+    const bool core1_stack_ok = !kTwoCores || core1_stack_used() < 4 * kCore1StackWords;
+    failures += !core1_stack_ok;
     const qr::display::BusCounts& c = panel.counts();
-    t << "stack_used=" << qr_stack_used() << " of " << qr_stack_size() << (stack_ok ? "" : " OVERFLOW")
+    t << "stack_used=" << qr_stack_used() << " of " << qr_stack_size() << (stack_ok ? "" : " OVERFLOW") << " cores="
+      << QR_PICO_CORES;
+    if (kTwoCores) t << " core1_stack_used=" << core1_stack_used() << " of " << 4 * kCore1StackWords << (core1_stack_ok ? "" : " OVERFLOW");
+    t
       << " command_bytes=" << c.command_bytes << " param_bytes=" << c.param_bytes;
     uart_line(t);
     t << "qraster-pico: done failures=" << failures;
     uart_line(t);
-    while (reg(kUart0 + kUartFr) & kUartFrBusy) {
-    }
+    pico::uart_flush();
     for (;;) __asm volatile("wfi");
 }
