@@ -389,26 +389,25 @@ elseif(QR_BOARD STREQUAL "rp2040-pico")
   add_custom_target(qr_pico_boot2 DEPENDS ${boot2_dir}/boot2_crc.S)  # one producer for both ELFs
   # One ELF per update mode (QR_PICO_UPDATE): qraster_pico sends full frames
   # (and is the UF2), _spans and _rect only what changed since the previous
-  # frame (qraster/display/partial.h), each with the same frame list.
-  set(QR_PICO_ELFS qraster_pico qraster_pico_spans qraster_pico_rect)
-  set(update 0)
-  foreach(t ${QR_PICO_ELFS})
+  # frame (qraster/display/partial.h), each with the same frame list. Full
+  # updates draw the pixels on the second core (main.cpp, QR_PICO_CORES);
+  # the partial ones' previous frame leaves no room for its ring and stack;
+  # qraster_pico_1core is the full updates on one core, for comparison.
+  set(QR_PICO_ELFS qraster_pico qraster_pico_spans qraster_pico_rect qraster_pico_1core)
+  set(QR_PICO_UPDATES 0 1 2 0)
+  set(QR_PICO_CORE_COUNTS 2 1 1 1)
+  foreach(i RANGE 3)
+    list(GET QR_PICO_ELFS ${i} t)
+    list(GET QR_PICO_UPDATES ${i} update)
+    list(GET QR_PICO_CORE_COUNTS ${i} cores)
     qr_firmware(${t} ${ld} ${boot2_dir}/boot2_crc.S rp2040-pico/main.cpp rp2040-pico/pico_spi.cpp
       rp2040-pico/core1.cpp rp2040-pico/pico_board.cpp
       ${PROJECT_SOURCE_DIR}/firmware/display/mipi_dcs.cpp ${PROJECT_SOURCE_DIR}/firmware/display/panels.cpp
       ${PROJECT_SOURCE_DIR}/firmware/display/partial.cpp ${gen}.cpp)
     target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/pico_scene rp2040-pico)
-    # Full updates draw the pixels on the second core (main.cpp, QR_PICO_CORES);
-    # the partial ones' previous frame leaves no room for its ring and stack.
-    if(update EQUAL 0)
-      set(cores 2)
-    else()
-      set(cores 1)
-    endif()
     target_compile_definitions(${t} PRIVATE QR_STRIP_ROWS=${QR_PICO_STRIP_ROWS} QR_PICO_UPDATE=${update} QR_PICO_CORES=${cores})
     target_link_libraries(${t} PRIVATE qraster_pipeline_rgb565_noprof qraster_shaders)
     add_dependencies(${t} qr_pico_boot2)
-    math(EXPR update "${update} + 1")
   endforeach()
   # A firmware that faults at once: the harness must name it, the PC and the cycle.
   qr_firmware(qraster_pico_fault ${ld} ${boot2_dir}/boot2_crc.S rp2040-pico/fault.cpp)
@@ -444,6 +443,15 @@ elseif(QR_BOARD STREQUAL "rp2040-pico")
               --host-qraster ${QR_HOST_QRASTER} --panel-decode ${QR_HOST_BUILD_DIR}/tools/panel_decode
               --scene ${QR_FIRMWARE_SCENE} --poses "${QR_PICO_POSES}" --work ${QR_TEST_DIR}/${dir}
               --max-cycles ${QR_PICO_MAX_CYCLES})
+    # With two cores, core 1 must have drawn (its busy cycles, its stack).
+    list(FIND QR_PICO_ELFS ${t} i)
+    list(GET QR_PICO_CORE_COUNTS ${i} cores)
+    if(cores EQUAL 2)
+      set_tests_properties(${test} PROPERTIES PASS_REGULAR_EXPRESSION
+        "cores=2 core1_stack_used=[0-9]+ of [0-9]+\ncore1 launched_cycle=[0-9]+ busy_cycles=[1-9][0-9]+ [^\n]*\ncheck_frames: all 18 frames")
+    else()
+      set_tests_properties(${test} PROPERTIES PASS_REGULAR_EXPRESSION "cores=1\ncheck_frames: all 18 frames")
+    endif()
   endforeach()
   add_test(NAME firmware.pico.uf2
     COMMAND ${QR_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/pico/uf2.py check ${CMAKE_CURRENT_BINARY_DIR}/qraster_pico.uf2 --elf $<TARGET_FILE:qraster_pico>)

@@ -75,4 +75,7 @@ expected="$(sed -n 's/^qraster-pico .* frames=\([0-9]*\) .*/\1/p' "$work/report.
 # The whole capture must decode without protocol errors too.
 "$decode" "$work/capture.qrcap" --png "$work/panel/last.png" || { printf 'panel_decode found protocol errors\n'; failed=$((failed + 1)); }
 [ "$failed" -eq 0 ] || die "$failed problem(s); $compared frames compared (files in $work)"
+# Which cores drew them (the firmware's cores=, the harness's core 1 line if it ran).
+grep -o 'cores=[0-9]*\( core1_stack_used=[0-9]* of [0-9]*\)\?' "$work/report.txt" | head -1 || true
+grep '^core1 ' "$work/report.txt" || true
 printf 'check_frames: all %d frames the panel received byte-identical to the host simulator (%s)\n' "$compared" "$(basename "$elf")"
