@@ -10,9 +10,11 @@
 # (tools/pico/run.mjs), in emulated cycles, not silicon: render cycles per
 # frame, frames per second of the overlapped loop, SPI busy time over the
 # frame period, against the goals gouraud >= 50 fps, phong >= 25 fps and a
-# frame period within 5 % of max(render, bus); then the partial updates
-# (spans, rect: qraster_pico_spans/_rect) against full frames on a turntable
-# step: cycles, fps, bus time and bytes sent per frame.
+# frame period within 5 % of max(render, bus), with the pixel stage on the
+# second core (qraster_pico) and on one core (qraster_pico_1core); then the
+# partial updates (spans, rect: qraster_pico_spans/_rect, one core) against
+# full frames on one core on a turntable step: cycles, fps, bus time and
+# bytes sent per frame.
 #
 # Then the strips (issue 11) against the whole frame: 8-row strips on mps2
 # with every vertex record and with 64, and the micro:bit's 16 KB build
@@ -157,32 +159,38 @@ done
 
 # The Pico in rp2040js: the steady-state pose-0 frame of each mode (the
 # second pose-0 frame, which follows a frame still on the wire), full frames;
-# then per mode the three update modes (qraster_pico, _spans, _rect) on the
+# then per mode the three update modes (qraster_pico_1core, _spans, _rect) on the
 # turntable step (pose 4, 3 degrees on from pose 3, which is on the wire).
 [ -f tools/pico/node_modules/rp2040js/package.json ] || die "rp2040js is not installed in tools/pico (bash tools/setup.sh)"
-for u in "" _spans _rect; do
+for u in "" _1core _spans _rect; do
   log "running pico qraster_pico$u in rp2040js"
   node tools/pico/run.mjs "build/pico/firmware/boards/qraster_pico$u.elf" --report "$work/pico$u.txt" >/dev/null ||
     die "pico qraster_pico$u: the harness failed"
 done
 strip_rows="$(sed -n 's/.* strip_rows=\([0-9]*\).*/\1/p' "$work/pico.txt" | head -1)"
 printf '\nRP2040 (Pico, Cortex-M0+ at 125 MHz, rp2040js emulated cycles, not silicon): 240x240 ST7789 over SPI1 at 62.5 MHz,\n'
-printf 'strips of %s rows sent by DMA while the next renders; pose 0, steady state (full-frame updates)\n' "${strip_rows:-?}"
-awk '$1 == "frame" && / pose=0 / {
-  for (i = 3; i <= NF; ++i) { split($i, kv, "="); f[kv[1]] = kv[2] }
-  if (seen[f["mode"]]++ != 1) next
-  mode = f["mode"]; r = f["render_cycles"]; p = f["period_cycles"]; b = f["bus_cycles"]
-  fps = 125e6 / p; util = 100 * b / p; over = 100 * (p / (r > b ? r : b) - 1)
-  goal = mode == "gouraud" ? 50 : mode == "phong" ? 25 : 0
-  printf "RP2040  %-8s %10d cycles/frame  %6.2f fps  %5.1f %% bus   period %d cycles, %.2f %% over max(render, bus) %s%s\n",
-         mode, r, fps, util, p, over, over <= 5 ? "(<= 5 %: met)" : "(> 5 %: NOT met)",
-         goal ? sprintf("; goal >= %d fps: %s", goal, fps >= goal ? "met" : "NOT met") : ""
-}' "$work/pico.txt"
+printf 'strips of %s rows sent by DMA while the next renders; pose 0, steady state (full-frame updates), the pixel\n' "${strip_rows:-?}"
+printf 'stage on core 1 (qraster_pico: core 0 sets the triangles up, core 1 draws them), then all on one core\n'
+printf '(qraster_pico_1core); render cycles are core 0'"'"'s GP26 time, core 1 busy the cycles core 1 executed in the frame\n'
+for u in "" _1core; do
+  awk -v cores="$([ -z "$u" ] && echo 2 || echo 1)" '$1 == "frame" && / pose=0 / {
+    for (i = 3; i <= NF; ++i) { split($i, kv, "="); f[kv[1]] = kv[2] }
+    if (seen[f["mode"]]++ != 1) next
+    mode = f["mode"]; r = f["render_cycles"]; p = f["period_cycles"]; b = f["bus_cycles"]
+    fps = 125e6 / p; util = 100 * b / p; over = 100 * (p / (r > b ? r : b) - 1)
+    goal = mode == "gouraud" ? 50 : mode == "phong" ? 25 : 0
+    c1 = cores == 2 ? sprintf("  core 1 busy %d (%.0f %%)", f["core1_busy_cycles"], 100 * f["core1_busy_cycles"] / p) : ""
+    printf "RP2040  %-8s %10d cycles/frame  %6.2f fps  %5.1f %% bus   %d core%s%s   period %d cycles, %.2f %% over max(render, bus) %s%s\n",
+           mode, r, fps, util, cores, cores == 2 ? "s" : "", c1, p, over, over <= 5 ? "(<= 5 %: met)" : "(> 5 %: NOT met)",
+           goal ? sprintf("; goal >= %d fps: %s", goal, fps >= goal ? "met" : "NOT met") : ""
+  }' "$work/pico$u.txt"
+done
 printf '\nRP2040 updates, turntable step (pose 4 after pose 3: 3 degrees about y), per mode: full frames, then only what\n'
-printf 'changed (the previous frame kept in RAM, %s B; per strip, the rules of qraster/display/partial.h)\n' \
+printf 'changed (the previous frame kept in RAM, %s B; per strip, the rules of qraster/display/partial.h), all on one\n' \
   "$(sed -n 's/.* prev_frame_bytes=\([0-9]*\).*/\1/p' "$work/pico_spans.txt" | head -1)"
+printf 'core (the previous frame leaves no room for core 1'"'"'s ring and stack)\n'
 for mode in diffuse gouraud phong; do
-  for u in "" _spans _rect; do
+  for u in _1core _spans _rect; do
     awk -v want="$mode" '$1 == "frame" && / pose=4 / {
       for (i = 3; i <= NF; ++i) { split($i, kv, "="); f[kv[1]] = kv[2] }
       if (f["mode"] != want) next
