@@ -59,6 +59,35 @@ struct QueuedTriangle {
     }
 };
 
+// A triangle set up in the ring's entry itself (FrameJob::triangle_in_slot),
+// or a copy of a kept one: drawn by its fragment program (Kept::variant).
+template <class Shader>
+struct QueuedKept {
+    pixel_queue::Header h;
+    Target* target;
+    const Uniforms* u;
+    Kept<Shader> k;
+
+    static void draw(uint8_t* entry, PixelQueue& q) {
+        const QueuedKept& e = *reinterpret_cast<const QueuedKept*>(entry);
+        RenderStats st;  // traverse adds to these two only
+        st.fragments = 0, st.shaded = 0;
+        e.draw_variant(st, Int<0>());
+        q.fragments += st.fragments, q.shaded += st.shaded;
+    }
+    template <int V>
+    void draw_variant(RenderStats& st, Int<V>) const {
+        if constexpr (V < Shader::kVariants) {
+            if (k.variant != V) return draw_variant(st, Int<V + 1>());
+            using F = typename Shader::template Frag<V>;
+            if constexpr (F::kPrecise)
+                raster::traverse<F>(k.s, k.c, k.depth, k.v.precise, k.tri.template const_of<V>(), *u, *target, st);
+            else
+                raster::traverse<F>(k.s, k.c, k.depth, k.v.plane, k.tri.template const_of<V>(), *u, *target, st);
+        }
+    }
+};
+
 template <class Shader>
 struct FrameJob {
     using S = Slot<Shader>;
@@ -90,6 +119,7 @@ struct FrameJob {
     uint32_t triangles_before = 0;  // the earlier objects' triangles (triangle numbers over all objects)
 #if QR_PIXEL_QUEUE
     PixelQueue* pixels = nullptr;  // the pixel core's ring, or null: this core draws the pixels
+    QueuedKept<Shader>* in_slot = nullptr;  // the ring's entry the triangle being drawn is set up in
 #else
     static constexpr PixelQueue* pixels = nullptr;  // (firmware/CMakeLists.txt: QR_PIXEL_QUEUE)
 #endif
@@ -179,6 +209,7 @@ struct FrameJob {
             // kept is used, and the frame is the same).
             if (keep_tag && last >= rows_hi) return triangle_to_keep(idx, v, face, *take_kept());
         }
+        if (pixels) return triangle_in_slot(idx, v, face);
         raster::Corner c[3];
         raster::Setup s;
         corners_of(v, c);
@@ -207,6 +238,18 @@ struct FrameJob {
         TriangleIn t;
         shader_in(idx, v, face, buf, t);
         draw<true>(keep.s, keep.c, t, &keep);
+    }
+
+    // With the pixel core: the triangle set up in the ring's next entry (no
+    // copy of it), put there for the pixel core by pixels_of.
+    __attribute__((noinline)) void triangle_in_slot(const uint16_t* idx, S* const v[3], const FacePlane* face) {
+#if QR_PIXEL_QUEUE
+        in_slot = new (pixel_queue::next_free(*pixels)) QueuedKept<Shader>;
+        triangle_to_keep(idx, v, face, in_slot->k);  // (culled: the entry is not put)
+        in_slot = nullptr;
+#else
+        (void)idx, (void)v, (void)face;
+#endif
     }
 
     // The rasterizer's corners (kWinding) of the records.
@@ -348,20 +391,34 @@ struct FrameJob {
             if constexpr (F::kPrecise) {
                 // Their starts move with the box's first row (setup.h: PrecisePlane).
                 for (int j = 0; j < F::kVaryings; ++j) k.v.precise[j].start += dy * k.v.precise[j].gy;
-                pixels_of<F>(k.s, k.c, k.depth, k.v.precise, const_of<V>(k.tri));
+                pixels_of<F>(k.s, k.c, k.depth, k.v.precise, const_of<V>(k.tri), &k);
             } else {
                 (void)dy;
-                pixels_of<F>(k.s, k.c, k.depth, k.v.plane, const_of<V>(k.tri));
+                pixels_of<F>(k.s, k.c, k.depth, k.v.plane, const_of<V>(k.tri), &k);
             }
             QR_PROFILE(kStageSetup);
         }
     }
 
     // Stage 4 for a set-up triangle: here, or on the pixel core.
+    // `whole`: the Kept the pieces are in, if they are (kept.h, or the ring's entry).
     template <class F, class P>
     void pixels_of(const raster::Setup& s, const raster::Corner* c, const raster::Plane& depth, const P* planes,
-                   const typename F::Const& k) {
+                   const typename F::Const& k, const Kept<Shader>* whole) {
         if (!pixels) return raster::traverse<F>(s, c, depth, planes, k, u, target, st);
+#if QR_PIXEL_QUEUE
+        if (whole) {
+            // Set up in the ring's entry, or kept: copied into the next entry.
+            using K = QueuedKept<Shader>;
+            static_assert(sizeof(K) <= PixelQueue::kSlotBytes, "PixelQueue::kSlotBytes holds the largest triangle");
+            K& e = in_slot && whole == &in_slot->k ? *in_slot : *new (pixel_queue::next_free(*pixels)) K;
+            if (whole != &e.k) e.k = *whole;
+            e.h.draw = &K::draw, e.target = &target, e.u = &u;
+            pixel_queue::put(*pixels);
+            return;
+        }
+#endif
+        // A clipped triangle's fan (draw_polygon): its pieces copied.
         using E = QueuedTriangle<F, P>;
         static_assert(sizeof(E) <= PixelQueue::kSlotBytes, "PixelQueue::kSlotBytes holds the largest triangle");
         static_assert(alignof(E) <= 8, "the ring's entries are 8-byte aligned");
@@ -388,13 +445,13 @@ struct FrameJob {
                 for (int j = 0; j < F::kVaryings; ++j)
                     planes[j] = raster::make_precise_plane(s, corners.v[0][j], corners.v[1][j], corners.v[2][j]);
                 QR_PROFILE(kStagePixel);
-                pixels_of<F>(s, c, depth, planes, const_of<V>(tri));
+                pixels_of<F>(s, c, depth, planes, const_of<V>(tri), kKeep ? keep : nullptr);
             } else {
                 raster::Plane local[F::kVaryings > 0 ? F::kVaryings : 1];
                 raster::Plane* const planes = kKeep ? keep->v.plane : local;
                 plane_groups<F>(s, corners, planes, Int<0>());
                 QR_PROFILE(kStagePixel);
-                pixels_of<F>(s, c, depth, planes, const_of<V>(tri));
+                pixels_of<F>(s, c, depth, planes, const_of<V>(tri), kKeep ? keep : nullptr);
             }
             QR_PROFILE(kStageSetup);
         }

@@ -80,7 +80,9 @@ bool begin_frame(const FixedScene& scene, const SceneGraph& graph, Shading shadi
 // drawing them (tests/test_pixel_queue.cpp). The two cores share only the
 // ring's entries and the target's pixels, which the pixel core alone writes.
 struct PixelQueue {
-    static constexpr uint32_t kSlots = 8;        // a power of two
+    // A power of two. The Pico's gouraud frame of pose 0 takes 5,347,191
+    // cycles with 8, 5,309,059 with 16 and 5,287,498 with 32 (tools/pico/run.mjs).
+    static constexpr uint32_t kSlots = 16;
     static constexpr uint32_t kSlotBytes = 512;  // the largest set-up triangle (pixel_queue.h checks)
     uint32_t head;               // triangles put, by render_rows's core
     uint32_t tail;               // triangles drawn, by the pixel core
