@@ -28,6 +28,7 @@ struct Frame {
     std::vector<qr::pixel_t> color;
     std::vector<qr::depth_t> depth;
     uint32_t rasterized = 0, fragments = 0, shaded = 0, clipped = 0;
+    uint32_t variant[4] = {0, 0, 0, 0};  // triangles per fragment program
     uint32_t drawn_there = 0;  // triangles the other thread drew
 };
 
@@ -64,6 +65,7 @@ Frame render(const qr::FixedScene& scene, qr::Shading sh, int size, int strip, u
         qr::RenderStats st{};
         EXPECT_TRUE(qr::render_rows(scene, t, work, &st, queued ? q.get() : nullptr));
         f.rasterized += st.rasterized, f.fragments += st.fragments, f.shaded += st.shaded, f.clipped += st.clipped;
+        for (int i = 0; i < 4; ++i) f.variant[i] += st.variant[i];
     }
     if (queued) {
         stop = true;
@@ -85,6 +87,7 @@ void expect_same(const qr::FixedScene& scene, qr::Shading sh, int strip, uint32_
     EXPECT_EQ(one.drawn_there, 0u);
     EXPECT_EQ(one.fragments, two.fragments);
     EXPECT_EQ(one.shaded, two.shaded);
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(one.variant[i], two.variant[i]) << "program " << i;
     EXPECT_GT(two.shaded, 1000u);
     if (clipped) *clipped += two.clipped;
 }

@@ -89,6 +89,9 @@ struct QueuedKept {
 };
 
 template <class Shader>
+struct QueuedSetup;
+
+template <class Shader>
 struct FrameJob {
     using S = Slot<Shader>;
     const FixedMesh& mesh;  // the record of its vertex i is mesh.first_record + i
@@ -242,8 +245,31 @@ struct FrameJob {
 
     // With the pixel core: the triangle set up in the ring's next entry (no
     // copy of it), put there for the pixel core by pixels_of.
+    // With every record (no cache: the records the entry points at stay as
+    // they are until the frame ends) and fewer than half the ring's entries
+    // waiting, the pixel core also does the shader's triangle setup and the
+    // planes (QueuedSetup); else the entry is the triangle set up here. On
+    // the Pico (tools/pico/run.mjs, gouraud, pose 0) the pixel core drawing
+    // only took 5,309,059 cycles a frame, also setting every triangle up
+    // 5,965,638 (it fell behind), this split 5,201,027.
     __attribute__((noinline)) void triangle_in_slot(const uint16_t* idx, S* const v[3], const FacePlane* face) {
 #if QR_PIXEL_QUEUE
+        if (!cache && pixel_queue::waiting(*pixels) < PixelQueue::kSlots / 2) {
+            using Q = QueuedSetup<Shader>;
+            static_assert(sizeof(Q) <= PixelQueue::kSlotBytes, "PixelQueue::kSlotBytes holds the largest triangle");
+            Q& e = *new (pixel_queue::next_free(*pixels)) Q;
+            corners_of(v, e.k.c);
+            if (!raster::setup_triangle(e.k.c, rows_lo, rows_hi, target.width, e.k.s)) {
+                ++st.culled;
+                return;  // (the entry is not put)
+            }
+            ++st.rasterized;
+            shader_in(idx, v, face, e.buf, e.t);
+            e.h.draw = &Q::draw, e.target = &target, e.u = &u, e.mesh = &mesh, e.view = &view;
+            e.rows_lo = rows_lo, e.rows_hi = rows_hi;
+            pixel_queue::put(*pixels);
+            return;
+        }
         in_slot = new (pixel_queue::next_free(*pixels)) QueuedKept<Shader>;
         triangle_to_keep(idx, v, face, in_slot->k);  // (culled: the entry is not put)
         in_slot = nullptr;
@@ -543,6 +569,33 @@ struct FrameJob {
             t.face = nullptr;
             draw<false>(s, c, t, nullptr);
         }
+    }
+};
+
+// A triangle set up (Setup, corners) with what the shader's triangle setup
+// reads (TriangleIn: the records it points at stay until the frame ends):
+// the pixel core does the rest as FrameJob::draw does, into the entry.
+template <class Shader>
+struct QueuedSetup {
+    pixel_queue::Header h;
+    Target* target;
+    const Uniforms* u;
+    const FixedMesh* mesh;
+    const vertex::View* view;
+    int rows_lo, rows_hi;
+    TriangleIn t;
+    int32_t buf[3][kMaxAttributes];  // attributes t points at, if the shader writes them
+    Kept<Shader> k;
+
+    static void draw(uint8_t* entry, PixelQueue& q) {
+        QueuedSetup& e = *reinterpret_cast<QueuedSetup*>(entry);
+        RenderStats st;  // what draw adds to
+        st.fragments = 0, st.shaded = 0;
+        for (uint32_t& n : st.variant) n = 0;
+        FrameJob<Shader> job{*e.mesh, *e.view, *e.u, *e.target, st, nullptr, 0, false, e.rows_lo, e.rows_hi};
+        job.template draw<true>(e.k.s, e.k.c, e.t, &e.k);
+        q.fragments += st.fragments, q.shaded += st.shaded;
+        for (int i = 0; i < 4; ++i) q.variant[i] += st.variant[i];
     }
 };
 

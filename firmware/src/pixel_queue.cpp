@@ -6,6 +6,7 @@ namespace qr {
 void reset_pixel_queue(PixelQueue& q) {
     q.head = q.tail = 0;
     q.fragments = q.shaded = 0;
+    for (uint32_t& n : q.variant) n = 0;
 }
 
 uint32_t draw_queued(PixelQueue& q) {

@@ -83,10 +83,11 @@ struct PixelQueue {
     // A power of two. The Pico's gouraud frame of pose 0 takes 5,347,191
     // cycles with 8, 5,309,059 with 16 and 5,287,498 with 32 (tools/pico/run.mjs).
     static constexpr uint32_t kSlots = 16;
-    static constexpr uint32_t kSlotBytes = 512;  // the largest set-up triangle (pixel_queue.h checks)
+    static constexpr uint32_t kSlotBytes = 672;  // the largest triangle with its setup's input (pipeline.cpp checks)
     uint32_t head;               // triangles put, by render_rows's core
     uint32_t tail;               // triangles drawn, by the pixel core
     uint32_t fragments, shaded;  // the pixel core's counts, taken by render_rows
+    uint32_t variant[4];         // (RenderStats::variant: it does the shader's triangle setup too)
     // How a core waits for the other (a full ring, an empty one, the last
     // triangles of a strip): null, a WFE on Arm (every put and every drawn
     // triangle is a SEV) or nothing elsewhere; a host test gives a thread yield.
