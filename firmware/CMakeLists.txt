@@ -1,11 +1,8 @@
 # The integer core: what runs on the device. No float, no heap, no exceptions.
 set(QR_CORE_FLAGS -Wall -Wextra -Wdouble-promotion -Wfloat-conversion $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
 
-# The pixel stage on a second core (pipeline.h: PixelQueue): compiled into
-# render_rows for the RP2040, whose second core draws, and the host
-# (tests/test_pixel_queue.cpp); elsewhere render_rows draws every pixel
-# itself. Unused but compiled in, its test in the triangle path changed GCC's
-# inlining there: mps2 M0 gouraud +42 k instructions a frame (mcu-profile).
+# The pixel stage on a second core (config.h: QR_PIXEL_QUEUE, its measured
+# reason): on for the RP2040, whose second core draws, and the host.
 if(NOT QR_BARE_METAL OR QR_BOARD STREQUAL "rp2040-pico")
   set(qr_pixel_queue_default ON)
 else()

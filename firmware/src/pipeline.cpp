@@ -257,7 +257,7 @@ struct FrameJob {
         if (!cache && pixel_queue::waiting(*pixels) < PixelQueue::kSlots / 2) {
             using Q = QueuedSetup<Shader>;
             static_assert(sizeof(Q) <= PixelQueue::kSlotBytes, "PixelQueue::kSlotBytes holds the largest triangle");
-            Q& e = *new (pixel_queue::next_free(*pixels)) Q;
+            Q& e = *reinterpret_cast<Q*>(pixel_queue::next_free(*pixels));
             corners_of(v, e.k.c);
             if (!raster::setup_triangle(e.k.c, rows_lo, rows_hi, target.width, e.k.s)) {
                 ++st.culled;
@@ -270,7 +270,7 @@ struct FrameJob {
             pixel_queue::put(*pixels);
             return;
         }
-        in_slot = new (pixel_queue::next_free(*pixels)) QueuedKept<Shader>;
+        in_slot = reinterpret_cast<QueuedKept<Shader>*>(pixel_queue::next_free(*pixels));
         triangle_to_keep(idx, v, face, in_slot->k);  // (culled: the entry is not put)
         in_slot = nullptr;
 #else
@@ -437,7 +437,7 @@ struct FrameJob {
             // Set up in the ring's entry, or kept: copied into the next entry.
             using K = QueuedKept<Shader>;
             static_assert(sizeof(K) <= PixelQueue::kSlotBytes, "PixelQueue::kSlotBytes holds the largest triangle");
-            K& e = in_slot && whole == &in_slot->k ? *in_slot : *new (pixel_queue::next_free(*pixels)) K;
+            K& e = in_slot && whole == &in_slot->k ? *in_slot : *reinterpret_cast<K*>(pixel_queue::next_free(*pixels));
             if (whole != &e.k) e.k = *whole;
             e.h.draw = &K::draw, e.target = &target, e.u = &u;
             pixel_queue::put(*pixels);
@@ -448,7 +448,7 @@ struct FrameJob {
         using E = QueuedTriangle<F, P>;
         static_assert(sizeof(E) <= PixelQueue::kSlotBytes, "PixelQueue::kSlotBytes holds the largest triangle");
         static_assert(alignof(E) <= 8, "the ring's entries are 8-byte aligned");
-        E& e = *new (pixel_queue::next_free(*pixels)) E;
+        E& e = *reinterpret_cast<E*>(pixel_queue::next_free(*pixels));
         e.h.draw = &E::draw, e.target = &target, e.u = &u;
         e.s = s;
         for (int j = 0; j < 3; ++j) e.c[j] = c[j];

@@ -4,7 +4,6 @@
 // writes its own index, the other reads it: a release store after the
 // entry's (or the drawing's) stores, an acquire load before it reads them.
 #pragma once
-#include <new>
 #include <stdint.h>
 
 #include "qraster/pipeline.h"

@@ -87,6 +87,17 @@
 #define QR_KEPT_TRIANGLES 128
 #endif
 
+// The pixel stage on a second core (pipeline.h: PixelQueue): 1 compiles
+// render_rows' hand-off of set-up triangles into it. firmware/CMakeLists.txt
+// turns it on (QR_PIXEL_QUEUE option) for the RP2040, whose second core
+// draws (the Pico, full updates: gouraud 7.43 M -> 5.20 M cycles a frame,
+// bench_mcu.sh), and the host (tests/test_pixel_queue.cpp). Off elsewhere:
+// unused but compiled in, its test in the triangle path changed GCC's
+// inlining there, mps2 M0 gouraud +42 k instructions a frame (mcu-profile).
+#ifndef QR_PIXEL_QUEUE
+#define QR_PIXEL_QUEUE 0
+#endif
+
 // Specular power: 0 = table indexed by 1 - x with linear interpolation (the
 // default), 1 = table without interpolation (nearest entry), 2 = repeated
 // squaring (exact for integer s, no table), 3 = table indexed by x itself,
