@@ -51,24 +51,55 @@ struct Plane {
     uint32_t gx;        // per-pixel step
 };
 
+// The barycentric coordinates (Q15) of a span's first pixel from the edge
+// functions there: l1 = (E2 + bias2) / area2, l2 = (E0 + bias0) / area2 as
+// ((E + bias) >> shift) * inv >> 15, E_k(x, y) + bias_k = e + x ex + y ey
+// (pixel x, y; e the value at pixel (0, 0)). Set up with the triangle
+// (Setup::bary): traverse's spans read it there.
+struct Bary {
+    int32_t e2, ex2, ey2, e0, ex0, ey0;  // E + bias at pixel (0, 0) and the steps
+    int shift;
+    uint32_t inv;
+    int32_t px0, py0;  // the box's corner, for PrecisePlane
+
+    // Modulo 2^32: the terms may not fit int32 for a long thin triangle, the
+    // edge value inside it does (setup.cpp's small-triangle bound).
+    static uint32_t at(int32_t e, int32_t x, int32_t ex, int32_t y, int32_t ey) {
+        return static_cast<uint32_t>(e) + static_cast<uint32_t>(x) * static_cast<uint32_t>(ex) +
+               static_cast<uint32_t>(y) * static_cast<uint32_t>(ey);
+    }
+    int32_t l1(int32_t x, int32_t y) const { return static_cast<int32_t>((at(e2, x, ex2, y, ey2) >> shift) * inv >> 15); }
+    int32_t l2(int32_t x, int32_t y) const { return static_cast<int32_t>((at(e0, x, ex0, y, ey0) >> shift) * inv >> 15); }
+};
+
 struct Setup {
     int px0, px1, py0, py1;  // pixels, clipped to the target
-    bool wide;               // int64 edge functions
+    bool wide;               // int64 edge functions (traverse finds them from the corners: edge64)
     bool clipped_box;        // the box was cut by the target's edges
-    // Edge k runs from vertex k to vertex k+1; E >= 0 inside (after the bias).
-    int32_t e[3], ex[3], ey[3];     // at the centre of (px0, py0) (small), and per-pixel steps
-    int64_t e64[3];                 // wide: at the centre of (px0, py0)
-    int32_t bias[3];                // 1 where the edge is not top-left (subtracted from E)
-    // Barycentrics: l1 = E2 / area2 (edge 2->0, opposite vertex 1), l2 = E0 / area2,
-    // as Q15: ((E + bias) >> l_shift) * l_inv >> 15.
-    int l_shift;
-    uint32_t l_inv;
+    // Edge k runs from vertex k to vertex k+1; E >= 0 inside after the bias
+    // (1 where the edge is not top-left, subtracted from E).
+    int32_t e[3], ex[3], ey[3];  // at the centre of (px0, py0) (small), and per-pixel steps
+    // Barycentrics: l1 = E2 / area2 (edge 2->0, opposite vertex 1), l2 = E0 / area2.
+    Bary bary;
+    int64_t area2;
     int32_t a1, a2;  // dl1/dx, dl2/dx = a 2^-a_exp, |a| < 2^14
     int a_exp;
-    int64_t area2;
     int32_t x0, y0;  // vertex 0, sub-pixels
     int row_first, row_last;  // the box's rows before the target's clip (clip_rows)
 };
+
+// A wide triangle's edge k at the centre of pixel (px, py) in 64 bits,
+// before the bias, and the bias (traverse: wide triangles are rare).
+inline int64_t edge64(const Corner c[3], int k, int px, int py) {
+    const Corner& a = c[k];
+    const Corner& b = c[k == 2 ? 0 : k + 1];
+    return static_cast<int64_t>(b.x - a.x) * (py * kOne + kHalf - a.y) - static_cast<int64_t>(b.y - a.y) * (px * kOne + kHalf - a.x);
+}
+inline int32_t edge_bias(const Corner c[3], int k) {
+    const Corner& a = c[k];
+    const Corner& b = c[k == 2 ? 0 : k + 1];
+    return is_top_left(b.x - a.x, b.y - a.y) ? 0 : 1;
+}
 
 // An attribute for a fragment program that needs its values to full 32-bit
 // precision wherever they are (a w ratio of hundreds across the triangle
@@ -111,11 +142,10 @@ inline bool clip_rows(Setup& s, int rows_lo, int rows_hi) {
     const int py1 = s.row_last >= rows_hi ? rows_hi - 1 : s.row_last;
     if (py0 > py1) return false;
     const int32_t dy = py0 - s.py0;
-    for (int k = 0; k < 3; ++k) {
-        if (s.wide) s.e64[k] += static_cast<int64_t>(dy) * s.ey[k];
-        else s.e[k] += dy * s.ey[k];  // E at a pixel centre of the box: below 2^30 (setup.cpp)
-    }
+    if (!s.wide)  // (wide: traverse finds its edges at (px0, py0))
+        for (int k = 0; k < 3; ++k) s.e[k] += dy * s.ey[k];  // E at a pixel centre of the box: below 2^30 (setup.cpp)
     s.py0 = py0, s.py1 = py1;
+    s.bary.py0 = py0;
     return true;
 }
 

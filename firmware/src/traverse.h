@@ -71,33 +71,6 @@ struct SpanStart {
     int32_t y, x0, x1;
 };
 
-// The barycentric coordinates (Q15) of a span's first pixel from the edge
-// functions there: l1 = (E2 + bias2) / area2, l2 = (E0 + bias0) / area2,
-// E_k(x, y) = at_origin[k] + y ex... (Setup::e at (px0, py0) moved to (0, 0)).
-struct Bary {
-    int32_t e2, ex2, ey2, e0, ex0, ey0;  // E + bias at pixel (0, 0) and the steps
-    int shift;
-    uint32_t inv;
-    int32_t px0, py0;  // the box's corner, for PrecisePlane
-
-    // Modulo 2^32: the terms may not fit int32 for a long thin triangle, the
-    // edge value inside it does (setup.h's small-triangle bound).
-    explicit Bary(const Setup& s)
-        : e2(wrap(s.e[2] + s.bias[2], s.px0, s.ex[2], s.py0, s.ey[2])), ex2(s.ex[2]), ey2(s.ey[2]),
-          e0(wrap(s.e[0] + s.bias[0], s.px0, s.ex[0], s.py0, s.ey[0])), ex0(s.ex[0]), ey0(s.ey[0]), shift(s.l_shift),
-          inv(s.l_inv), px0(s.px0), py0(s.py0) {}
-    static int32_t wrap(int32_t e, int32_t x, int32_t ex, int32_t y, int32_t ey) {
-        return static_cast<int32_t>(static_cast<uint32_t>(e) - static_cast<uint32_t>(x) * static_cast<uint32_t>(ex) -
-                                    static_cast<uint32_t>(y) * static_cast<uint32_t>(ey));
-    }
-    static uint32_t at(int32_t e, int32_t x, int32_t ex, int32_t y, int32_t ey) {
-        return static_cast<uint32_t>(e) + static_cast<uint32_t>(x) * static_cast<uint32_t>(ex) +
-               static_cast<uint32_t>(y) * static_cast<uint32_t>(ey);
-    }
-    int32_t l1(int32_t x, int32_t y) const { return static_cast<int32_t>((at(e2, x, ex2, y, ey2) >> shift) * inv >> 15); }
-    int32_t l2(int32_t x, int32_t y) const { return static_cast<int32_t>((at(e0, x, ex0, y, ey0) >> shift) * inv >> 15); }
-};
-
 // A varying's value at a span's first pixel (x, y) with barycentrics l1, l2.
 inline uint32_t start_of(const Plane& p, int32_t l1, int32_t l2, int32_t, int32_t, const struct Bary&) {
     return plane_at(p, l1, l2);
@@ -452,7 +425,7 @@ void traverse(const Setup& s, const Corner corners[3], const Plane& depth, const
         SpanStart spans[kWalkRows];
         Walker w{&s, spans};
         find_spans(w, corners, s.clipped_box);
-        hidden = run_spans<Frag, P>(spans, static_cast<int>(w.o - spans), Bary(s), depth, var, k, u, t, fragments);
+        hidden = run_spans<Frag, P>(spans, static_cast<int>(w.o - spans), s.bary, depth, var, k, u, t, fragments);
     } else if (!s.wide) {
         // A tall small triangle: the walker's rows in passes of kWalkRows.
         int32_t r[3] = {s.e[0], s.e[1], s.e[2]};
@@ -463,10 +436,12 @@ void traverse(const Setup& s, const Corner corners[3], const Plane& depth, const
                 int32_t xl, xr, cc[3];
                 if (full_span(s, r, xl, xr, cc)) spans[n++] = SpanStart{y, xl, xr};
             }
-            hidden += run_spans<Frag, P>(spans, n, Bary(s), depth, var, k, u, t, fragments);
+            hidden += run_spans<Frag, P>(spans, n, s.bary, depth, var, k, u, t, fragments);
         }
     } else {
-        int64_t r[3] = {s.e64[0], s.e64[1], s.e64[2]};
+        const int32_t bias[3] = {edge_bias(corners, 0), edge_bias(corners, 1), edge_bias(corners, 2)};
+        int64_t r[3];
+        for (int k2 = 0; k2 < 3; ++k2) r[k2] = edge64(corners, k2, s.px0, s.py0) - bias[k2];
         for (int y = s.py0; y <= s.py1; ++y) {
             // Each edge bounds the row on one side: E(x) = r + ex (x - px0) >= 0.
             int64_t lo = s.px0, hi = s.px1;
@@ -484,9 +459,9 @@ void traverse(const Setup& s, const Corner corners[3], const Plane& depth, const
             if (lo <= hi) {
                 const int xl = static_cast<int>(lo), xr = static_cast<int>(hi);
                 const int64_t off = xl - s.px0;
-                Bary b(s);  // the row's start from the int64 edges, already shifted
-                b.e2 = static_cast<int32_t>((r[2] + s.ex[2] * off + s.bias[2]) >> s.l_shift), b.ex2 = 0, b.ey2 = 0;
-                b.e0 = static_cast<int32_t>((r[0] + s.ex[0] * off + s.bias[0]) >> s.l_shift), b.ex0 = 0, b.ey0 = 0;
+                Bary b = s.bary;  // the row's start from the int64 edges, already shifted
+                b.e2 = static_cast<int32_t>((r[2] + s.ex[2] * off + bias[2]) >> s.bary.shift), b.ex2 = 0, b.ey2 = 0;
+                b.e0 = static_cast<int32_t>((r[0] + s.ex[0] * off + bias[0]) >> s.bary.shift), b.ex0 = 0, b.ey0 = 0;
                 b.shift = 0;
                 const SpanStart one{y, xl, xr};
                 hidden += run_spans<Frag, P>(&one, 1, b, depth, var, k, u, t, fragments);

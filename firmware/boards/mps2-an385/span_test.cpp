@@ -107,11 +107,10 @@ bool unit_diffuse(Text& t) {
             m.ambient[c] = static_cast<int32_t>(next() % (400u << 16)) - (72 << 16);
             m.diffuse[c] = static_cast<int32_t>(next() % 301u) << (2 + m.diffuse_shift);
         }
-        qr::raster::Setup s{};
-        s.e[2] = static_cast<int32_t>(next()), s.e[0] = static_cast<int32_t>(next());
-        s.ex[2] = small(20), s.ey[2] = small(20), s.ex[0] = small(20), s.ey[0] = small(20);
-        s.l_shift = 16, s.l_inv = next() & 0xFFFF;
-        const Bary b(s);
+        Bary b{};
+        b.e2 = static_cast<int32_t>(next()), b.e0 = static_cast<int32_t>(next());
+        b.ex2 = small(20), b.ey2 = small(20), b.ex0 = small(20), b.ey0 = small(20);
+        b.shift = 16, b.inv = next() & 0xFFFF;
         Plane dp, p[6];  // the depth, then N and L
         dp.base = static_cast<int32_t>(next() >> 2);  // z >> 14 below 2^16: about half the pixels pass
         dp.d1 = small(13), dp.d2 = small(13), dp.row_shift = static_cast<int32_t>(next() % 16);
@@ -177,11 +176,10 @@ int main() {
         for (int i = 0; i < 2 * kW * kH; ++i) g_a[i] = g_b[i] = static_cast<uint16_t>(next());
         // The barycentrics and planes within run_spans' ranges: (E >> shift) and
         // inv below 2^16, |d| below 2^14, so l d fits as in setup.h.
-        qr::raster::Setup s{};
-        s.e[2] = static_cast<int32_t>(next()), s.e[0] = static_cast<int32_t>(next());
-        s.ex[2] = small(20), s.ey[2] = small(20), s.ex[0] = small(20), s.ey[0] = small(20);
-        s.l_shift = 16, s.l_inv = next() & 0xFFFF;
-        const Bary b(s);
+        Bary b{};
+        b.e2 = static_cast<int32_t>(next()), b.e0 = static_cast<int32_t>(next());
+        b.ex2 = small(20), b.ey2 = small(20), b.ex0 = small(20), b.ey0 = small(20);
+        b.shift = 16, b.inv = next() & 0xFFFF;
         Plane p[4];  // depth, then the levels
         for (int k = 0; k < 4; ++k) {
             p[k].base = static_cast<int32_t>(k == 0 ? next() : level());
