@@ -66,8 +66,9 @@ bool setup_triangle(const Corner c[3], int rows_lo, int rows_hi, int width, Setu
     const uint32_t e0 = ux1 * Qy - uy1 * Qx, e2 = uy2 * Qx - ux2 * Qy;
     const uint32_t e1 = static_cast<uint32_t>(area2) - e0 - e2;
     // The bias, 1 where the edge is not top-left: as a branch on dy (rarely 0);
-    // a form without branches (the sign of 2 dy - (dx > 0)) took 7 k more
-    // instructions on the M3 and 14 k on the M0 in the gouraud frame of pose 0.
+    // with a form without branches (the sign of 2 dy - (dx > 0)) setup_triangle
+    // took 7 k more instructions on the M3, 14 k on the M0, in the gouraud
+    // frame of pose 0.
     auto biased = [](uint32_t e, int32_t dx, int32_t dy) {
         return static_cast<int32_t>(e - (is_top_left(dx, dy) ? 0u : 1u));
     };

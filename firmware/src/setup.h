@@ -40,6 +40,19 @@ inline bool is_top_left(int32_t dx, int32_t dy) { return dy < 0 || (dy == 0 && d
 
 inline int bit_length(uint32_t v) { return v ? 32 - clz32(v) : 0; }
 
+// bit_length(v) for v < 2^15. On ARMv6-M (no CLZ) one test and one byte
+// lookup, not clz32_soft's two tests and the test for 0: the M0's frames 0,
+// 3 and 6 of pose 0 (diffuse, gouraud, phong) 7.5 k, 5.2 k and 22.2 k
+// instructions fewer (mcu-profile).
+inline int bit_length15(uint32_t v) {
+#if defined(__ARM_ARCH_6M__)
+    const uint32_t hi = v >> 8;  // < 2^7
+    return hi ? 16 - kClz8.n[hi] : 8 - kClz8.n[v];
+#else
+    return v ? 32 - clz32(v) : 0;
+#endif
+}
+
 // One attribute over a triangle, in the units the shader steps it in (the
 // values and their differences below 2^30). Values are stepped modulo 2^32
 // (uint32): exact wherever the true value fits, i.e. inside the triangle,
@@ -167,7 +180,7 @@ __attribute__((always_inline)) inline void make_planes(const Setup& s, const int
         m |= static_cast<uint32_t>(d1[j] < 0 ? -d1[j] : d1[j]) | static_cast<uint32_t>(d2[j] < 0 ? -d2[j] : d2[j]);
     }
     const uint32_t top = m >> 15;  // bit_length(m) - 15 bits above 15, if any: no count for m < 2^15
-    const int shift = top ? 32 - clz32(top) : 0;  // <= 15
+    const int shift = bit_length15(top);  // <= 15
     const int gs = shift - s.a_exp;
     const int32_t a1 = s.a1, a2 = s.a2;
     for (int j = 0; j < kCount; ++j) {
