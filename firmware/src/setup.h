@@ -165,6 +165,23 @@ inline bool clip_rows(Setup& s, int rows_lo, int rows_hi) {
 // The mesh corner each of the rasterizer's corners is.
 constexpr int kWinding[3] = {0, 2, 1};
 
+// g 2^n modulo 2^32 for n in (-256, 256): g << n, 0 from n = 32 on; g >> -n
+// (arithmetic), the sign from -n = 32 on. On ARM a shift by a register
+// (its low byte) gives both ends by itself, no tests of n's range: make_planes
+// in the diffuse frame of pose 0 115,689 -> 107,521 instructions on the M3,
+// 181,078 -> 177,207 on the M0 (mcu-profile).
+inline uint32_t scale_pow2(int32_t g, int n) {
+#if defined(__ARM_ARCH_6M__) || defined(__ARM_ARCH_7M__)
+    uint32_t r = static_cast<uint32_t>(g);
+    // (Unified syntax, then back to GCC's mode for inline asm.)
+    if (n >= 0) __asm__(".syntax unified\n\tlsls %0, %1\n\t.syntax divided" : "+l"(r) : "l"(n) : "cc");
+    else __asm__(".syntax unified\n\tasrs %0, %1\n\t.syntax divided" : "+l"(r) : "l"(-n) : "cc");
+    return r;
+#else
+    return n >= 0 ? (n > 31 ? 0u : static_cast<uint32_t>(g) << n) : static_cast<uint32_t>(n < -31 ? g >> 31 : g >> -n);
+#endif
+}
+
 // The planes of kCount attributes with corner values v[0..2][first ..]
 // (|v_k - v_0| < 2^30), one shift for the group: for attributes that share a
 // scale (the three colour channels, a vector's components).
@@ -191,8 +208,7 @@ __attribute__((always_inline)) inline void make_planes(const Setup& s, const int
         p.row_shift = 15 - shift;
         // gx = a1 D1 + a2 D2 2^-a_exp = (a1 d1 + a2 d2) 2^(shift - a_exp), modulo 2^32
         const int32_t g = a1 * p.d1 + a2 * p.d2;  // |g| < 2^30
-        p.gx = gs >= 0 ? (gs > 31 ? 0u : static_cast<uint32_t>(g) << gs)
-                       : static_cast<uint32_t>(gs < -31 ? g >> 31 : g >> -gs);
+        p.gx = scale_pow2(g, gs);
     }
 }
 
