@@ -40,6 +40,19 @@ inline bool is_top_left(int32_t dx, int32_t dy) { return dy < 0 || (dy == 0 && d
 
 inline int bit_length(uint32_t v) { return v ? 32 - clz32(v) : 0; }
 
+// bit_length(v) for v < 2^15. On ARMv6-M (no CLZ) one test and one byte
+// lookup, not clz32_soft's two tests and the test for 0: the M0's frames 0,
+// 3 and 6 of pose 0 (diffuse, gouraud, phong) 7.5 k, 5.2 k and 22.2 k
+// instructions fewer (mcu-profile).
+inline int bit_length15(uint32_t v) {
+#if defined(__ARM_ARCH_6M__)
+    const uint32_t hi = v >> 8;  // < 2^7
+    return hi ? 16 - kClz8.n[hi] : 8 - kClz8.n[v];
+#else
+    return v ? 32 - clz32(v) : 0;
+#endif
+}
+
 // One attribute over a triangle, in the units the shader steps it in (the
 // values and their differences below 2^30). Values are stepped modulo 2^32
 // (uint32): exact wherever the true value fits, i.e. inside the triangle,
@@ -51,24 +64,55 @@ struct Plane {
     uint32_t gx;        // per-pixel step
 };
 
+// The barycentric coordinates (Q15) of a span's first pixel from the edge
+// functions there: l1 = (E2 + bias2) / area2, l2 = (E0 + bias0) / area2 as
+// ((E + bias) >> shift) * inv >> 15, E_k(x, y) + bias_k = e + x ex + y ey
+// (pixel x, y; e the value at pixel (0, 0)). Set up with the triangle
+// (Setup::bary): traverse's spans read it there.
+struct Bary {
+    int32_t e2, ex2, ey2, e0, ex0, ey0;  // E + bias at pixel (0, 0) and the steps
+    int shift;
+    uint32_t inv;
+    int32_t px0, py0;  // the box's corner, for PrecisePlane
+
+    // Modulo 2^32: the terms may not fit int32 for a long thin triangle, the
+    // edge value inside it does (setup.cpp's small-triangle bound).
+    static uint32_t at(int32_t e, int32_t x, int32_t ex, int32_t y, int32_t ey) {
+        return static_cast<uint32_t>(e) + static_cast<uint32_t>(x) * static_cast<uint32_t>(ex) +
+               static_cast<uint32_t>(y) * static_cast<uint32_t>(ey);
+    }
+    int32_t l1(int32_t x, int32_t y) const { return static_cast<int32_t>((at(e2, x, ex2, y, ey2) >> shift) * inv >> 15); }
+    int32_t l2(int32_t x, int32_t y) const { return static_cast<int32_t>((at(e0, x, ex0, y, ey0) >> shift) * inv >> 15); }
+};
+
 struct Setup {
     int px0, px1, py0, py1;  // pixels, clipped to the target
-    bool wide;               // int64 edge functions
+    bool wide;               // int64 edge functions (traverse finds them from the corners: edge64)
     bool clipped_box;        // the box was cut by the target's edges
-    // Edge k runs from vertex k to vertex k+1; E >= 0 inside (after the bias).
-    int32_t e[3], ex[3], ey[3];     // at the centre of (px0, py0) (small), and per-pixel steps
-    int64_t e64[3];                 // wide: at the centre of (px0, py0)
-    int32_t bias[3];                // 1 where the edge is not top-left (subtracted from E)
-    // Barycentrics: l1 = E2 / area2 (edge 2->0, opposite vertex 1), l2 = E0 / area2,
-    // as Q15: ((E + bias) >> l_shift) * l_inv >> 15.
-    int l_shift;
-    uint32_t l_inv;
+    // Edge k runs from vertex k to vertex k+1; E >= 0 inside after the bias
+    // (1 where the edge is not top-left, subtracted from E).
+    int32_t e[3], ex[3], ey[3];  // at the centre of (px0, py0) (small), and per-pixel steps
+    // Barycentrics: l1 = E2 / area2 (edge 2->0, opposite vertex 1), l2 = E0 / area2.
+    Bary bary;
+    int64_t area2;
     int32_t a1, a2;  // dl1/dx, dl2/dx = a 2^-a_exp, |a| < 2^14
     int a_exp;
-    int64_t area2;
     int32_t x0, y0;  // vertex 0, sub-pixels
     int row_first, row_last;  // the box's rows before the target's clip (clip_rows)
 };
+
+// A wide triangle's edge k at the centre of pixel (px, py) in 64 bits,
+// before the bias, and the bias (traverse: wide triangles are rare).
+inline int64_t edge64(const Corner c[3], int k, int px, int py) {
+    const Corner& a = c[k];
+    const Corner& b = c[k == 2 ? 0 : k + 1];
+    return static_cast<int64_t>(b.x - a.x) * (py * kOne + kHalf - a.y) - static_cast<int64_t>(b.y - a.y) * (px * kOne + kHalf - a.x);
+}
+inline int32_t edge_bias(const Corner c[3], int k) {
+    const Corner& a = c[k];
+    const Corner& b = c[k == 2 ? 0 : k + 1];
+    return is_top_left(b.x - a.x, b.y - a.y) ? 0 : 1;
+}
 
 // An attribute for a fragment program that needs its values to full 32-bit
 // precision wherever they are (a w ratio of hundreds across the triangle
@@ -111,16 +155,32 @@ inline bool clip_rows(Setup& s, int rows_lo, int rows_hi) {
     const int py1 = s.row_last >= rows_hi ? rows_hi - 1 : s.row_last;
     if (py0 > py1) return false;
     const int32_t dy = py0 - s.py0;
-    for (int k = 0; k < 3; ++k) {
-        if (s.wide) s.e64[k] += static_cast<int64_t>(dy) * s.ey[k];
-        else s.e[k] += dy * s.ey[k];  // E at a pixel centre of the box: below 2^30 (setup.cpp)
-    }
+    if (!s.wide)  // (wide: traverse finds its edges at (px0, py0))
+        for (int k = 0; k < 3; ++k) s.e[k] += dy * s.ey[k];  // E at a pixel centre of the box: below 2^30 (setup.cpp)
     s.py0 = py0, s.py1 = py1;
+    s.bary.py0 = py0;
     return true;
 }
 
 // The mesh corner each of the rasterizer's corners is.
 constexpr int kWinding[3] = {0, 2, 1};
+
+// g 2^n modulo 2^32 for n in (-256, 256): g << n, 0 from n = 32 on; g >> -n
+// (arithmetic), the sign from -n = 32 on. On ARM a shift by a register
+// (its low byte) gives both ends by itself, no tests of n's range: make_planes
+// in the diffuse frame of pose 0 115,689 -> 107,521 instructions on the M3,
+// 181,078 -> 177,207 on the M0 (mcu-profile).
+inline uint32_t scale_pow2(int32_t g, int n) {
+#if defined(__ARM_ARCH_6M__) || defined(__ARM_ARCH_7M__)
+    uint32_t r = static_cast<uint32_t>(g);
+    // (Unified syntax, then back to GCC's mode for inline asm.)
+    if (n >= 0) __asm__(".syntax unified\n\tlsls %0, %1\n\t.syntax divided" : "+l"(r) : "l"(n) : "cc");
+    else __asm__(".syntax unified\n\tasrs %0, %1\n\t.syntax divided" : "+l"(r) : "l"(-n) : "cc");
+    return r;
+#else
+    return n >= 0 ? (n > 31 ? 0u : static_cast<uint32_t>(g) << n) : static_cast<uint32_t>(n < -31 ? g >> 31 : g >> -n);
+#endif
+}
 
 // The planes of kCount attributes with corner values v[0..2][first ..]
 // (|v_k - v_0| < 2^30), one shift for the group: for attributes that share a
@@ -137,7 +197,7 @@ __attribute__((always_inline)) inline void make_planes(const Setup& s, const int
         m |= static_cast<uint32_t>(d1[j] < 0 ? -d1[j] : d1[j]) | static_cast<uint32_t>(d2[j] < 0 ? -d2[j] : d2[j]);
     }
     const uint32_t top = m >> 15;  // bit_length(m) - 15 bits above 15, if any: no count for m < 2^15
-    const int shift = top ? 32 - clz32(top) : 0;  // <= 15
+    const int shift = bit_length15(top);  // <= 15
     const int gs = shift - s.a_exp;
     const int32_t a1 = s.a1, a2 = s.a2;
     for (int j = 0; j < kCount; ++j) {
@@ -148,8 +208,7 @@ __attribute__((always_inline)) inline void make_planes(const Setup& s, const int
         p.row_shift = 15 - shift;
         // gx = a1 D1 + a2 D2 2^-a_exp = (a1 d1 + a2 d2) 2^(shift - a_exp), modulo 2^32
         const int32_t g = a1 * p.d1 + a2 * p.d2;  // |g| < 2^30
-        p.gx = gs >= 0 ? (gs > 31 ? 0u : static_cast<uint32_t>(g) << gs)
-                       : static_cast<uint32_t>(gs < -31 ? g >> 31 : g >> -gs);
+        p.gx = scale_pow2(g, gs);
     }
 }
 
