@@ -241,6 +241,62 @@ TEST(Normalize, ExtremeComponents) {
     }
 }
 
+// The object-to-camera transform (vertex.h): the ARMv6-M form in 32x32->32
+// products (TransformHalves) and the 64-bit multiply-accumulate form of the
+// other targets (TransformWide) give the same bits, for random rotations
+// (Q2.30 from unit quaternions, and the axis permutations with entries of
+// exactly +-1), positions anywhere in |p| < 2^23 (and at its edges) and
+// translations of either sign; both stay within 0.03 MU of R p + t.
+TEST(Transform, HalvesAndWideGiveTheSameBits) {
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    auto check = [&](const qr::RigidTransform& rt, int32_t x, int32_t y, int32_t z) {
+        qr::vertex::TransformHalves h;
+        qr::vertex::TransformWide w;
+        qr::vertex::set_transform(rt, h);
+        qr::vertex::set_transform(rt, w);
+        const qr::Vec3i a = h.apply({x, y, z}), b = w.apply({x, y, z});
+        ASSERT_EQ(a.x, b.x) << x << " " << y << " " << z;
+        ASSERT_EQ(a.y, b.y) << x << " " << y << " " << z;
+        ASSERT_EQ(a.z, b.z) << x << " " << y << " " << z;
+        const int64_t p[3] = {x, y, z}, t[3] = {rt.translation.x, rt.translation.y, rt.translation.z};
+        const int32_t got[3] = {a.x, a.y, a.z};
+        for (int i = 0; i < 3; ++i) {
+            double e = static_cast<double>(t[i]);
+            for (int j = 0; j < 3; ++j) e += std::ldexp(static_cast<double>(rt.rotation.m[i][j]), -30) * static_cast<double>(p[j]);
+            ASSERT_NEAR(got[i], e, 0.53) << i << ": " << x << " " << y << " " << z;
+        }
+    };
+    const int32_t kMax = (1 << 23) - 1;
+    for (int n = 0; n < 3000; ++n) {
+        qr::RigidTransform rt{};
+        if (n < 48) {  // a signed permutation: entries 0 and +-2^30
+            const int perm[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+            for (int i = 0; i < 3; ++i) rt.rotation.m[i][perm[n % 6][i]] = ((n / 6) >> i) & 1 ? -(1 << 30) : (1 << 30);
+        } else {
+            double q[4], len = 0;
+            for (double& c : q) c = unit(rng), len += c * c;
+            len = std::sqrt(len);
+            for (double& c : q) c /= len;
+            const double a = q[0], b = q[1], c = q[2], d = q[3];
+            const double m[3][3] = {{a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c)},
+                                    {2 * (b * c + a * d), a * a - b * b + c * c - d * d, 2 * (c * d - a * b)},
+                                    {2 * (b * d - a * c), 2 * (c * d + a * b), a * a - b * b - c * c + d * d}};
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) rt.rotation.m[i][j] = static_cast<int32_t>(std::lround(std::ldexp(m[i][j], 30)));
+        }
+        rt.translation = {static_cast<int64_t>(unit(rng) * (1 << 28)), static_cast<int64_t>(unit(rng) * (1 << 28)),
+                          static_cast<int64_t>(unit(rng) * (1 << 28))};
+        for (int i = 0; i < 200; ++i) {
+            const int32_t lim = (1 << (1 + rng() % 23)) - 1;  // |p| <= lim, lim up to 2^23 - 1
+            auto coord = [&]() { return static_cast<int32_t>(rng() % (2u * lim + 1)) - lim; };
+            check(rt, coord(), coord(), coord());
+        }
+        for (const int32_t e : {0, 1, -1, 255, 256, -256, -257, kMax, -kMax, kMax - 255, -kMax + 255})
+            check(rt, e, -e, e);
+    }
+}
+
 // The projection's x and y (vertex.h): the form without the normalisation
 // of x (kshift 34..62, every vertex of the default scenes) against the
 // normalised one, project_axis, for every magnitude of x and kshift, k

@@ -75,7 +75,7 @@ struct FrameJob {
 
     void project(uint16_t i, Record& r) {
         QR_PROFILE(kStageVertex);
-        vertex::project(view, view.object_to_camera.apply(mesh.positions[i]), r);
+        vertex::transform_project(view, mesh.positions[i], r);
     }
 
     // With a slot per vertex: projected when a triangle first needs it.
@@ -97,7 +97,12 @@ struct FrameJob {
     }
 
     void light(uint16_t i, S& s) {
-        if (s.r.rw_shift_state & vertex::kLit) return;
+        if (!(s.r.rw_shift_state & vertex::kLit)) light_vertex(i, s);
+    }
+    // Out of line, as GCC would leave it but for the size of its callers: where
+    // it inlines this into triangle, phong's shader_in there costs more (M3
+    // phong frame 6: shader_in 92 k -> 139 k instructions, mcu-profile).
+    __attribute__((noinline)) void light_vertex(uint16_t i, S& s) {
         QR_PROFILE(kStageVertex);
         const Vec3s& n = mesh.normals[i];  // by component: a 6-byte copy is a memcpy call on ARMv6-M
         Shader::vertex(u, VertexIn{mesh.positions[i], Vec3s{n.x, n.y, n.z}}, s.data());

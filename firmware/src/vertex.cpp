@@ -14,7 +14,9 @@ Mantissa mantissa_of(uint64_t v) {  // v > 0
     return {m, lead - 31};
 }
 
-void set_transform(const RigidTransform& o2c, Transform& t) {
+}  // namespace
+
+void set_transform(const RigidTransform& o2c, TransformHalves& t) {
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
             const int32_t r = o2c.rotation.m[i][j];
@@ -27,7 +29,17 @@ void set_transform(const RigidTransform& o2c, Transform& t) {
     t.t[2] = saturate32(o2c.translation.z);
 }
 
-}  // namespace
+void set_transform(const RigidTransform& o2c, TransformWide& t) {
+    TransformHalves h;
+    set_transform(o2c, h);
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            t.r[i][j] = h.rh[i][j] * (1 << 15) + h.rl[i][j];
+            t.rh7[i][j] = h.rh[i][j] * (1 << 7);
+        }
+        t.base[i] = static_cast<int64_t>(h.t[i]) * (1 << 22) + (1 << 21);
+    }
+}
 
 DepthRange depth_range(const FixedScene& s, const SceneGraph& g) {
     int64_t near = INT64_MAX, far = INT64_MIN;

@@ -1,7 +1,8 @@
 // Stage 1, the vertex stage: object space (MU) to camera space, the clip
 // outcode, and the projection to sub-pixel screen coordinates and depth.
 // Per-frame constants come from make_view (64-bit allowed: once a frame);
-// per-vertex work uses 32x32->32 products and umul_hi/smul_hi only.
+// per-vertex work uses 32x32->32 products and umul_hi/smul_hi only (and,
+// where one instruction does it, the transform's 32x32->64 multiply-accumulates).
 #pragma once
 #include <stdint.h>
 
@@ -22,11 +23,12 @@ constexpr int kHalf = kOne >> 1;
 // (Rh Q15, |Rl| <= 2^14) and p = ph 2^8 + pl (pl in [0, 256)); the product
 // Rl pl (below 0.02 MU) is dropped, everything else kept, so the result is
 // within 0.03 MU of the exact rounding (far below a sub-pixel, 2^8 MU).
-struct Transform {
+// The form of ARMv6-M (no 32x32->64 product); TransformWide gives the same bits.
+struct TransformHalves {
     int32_t rh[3][3], rl[3][3];
     int32_t t[3];  // MU (saturated to int32)
 
-    Vec3i apply(Vec3i p) const {
+    __attribute__((always_inline)) Vec3i apply(Vec3i p) const {
         const int32_t ph[3] = {p.x >> 8, p.y >> 8, p.z >> 8};
         const int32_t pl[3] = {p.x & 255, p.y & 255, p.z & 255};
         int32_t r[3];
@@ -41,6 +43,41 @@ struct Transform {
         return {r[0], r[1], r[2]};
     }
 };
+
+// TransformHalves' bits in 32x32->64 multiply-accumulates (one SMLAL each on
+// ARMv7-M). With S = 2^8 a + b = Rh p, its result is floor((S + floor(c / 2^7)
+// + 2^14) / 2^15) + t = floor((2^7 S + c + 2^21) / 2^22) + t (nested floors),
+// and 2^7 S + c = R ph + 2^7 Rh pl (R = Rh 2^15 + Rl): one 64-bit sum of six
+// products, started at t 2^22 + 2^21.
+// M3 gouraud frame 3: the transform 100 k -> 56 k instructions (mcu-profile).
+struct TransformWide {
+    int32_t r[3][3];    // R, Q2.30
+    int32_t rh7[3][3];  // Rh 2^7
+    int64_t base[3];    // t 2^22 + 2^21 (t in MU, saturated to int32)
+
+    __attribute__((always_inline)) Vec3i apply(Vec3i p) const {
+        const int32_t ph[3] = {p.x >> 8, p.y >> 8, p.z >> 8};
+        const int32_t pl[3] = {p.x & 255, p.y & 255, p.z & 255};
+        int32_t out[3];
+        for (int i = 0; i < 3; ++i) {
+            int64_t acc = base[i];
+            for (int j = 0; j < 3; ++j) acc += static_cast<int64_t>(r[i][j]) * ph[j];
+            for (int j = 0; j < 3; ++j) acc += static_cast<int64_t>(rh7[i][j]) * pl[j];
+            out[i] = static_cast<int32_t>(acc >> 22);
+        }
+        return {out[0], out[1], out[2]};
+    }
+};
+
+#if defined(__ARM_ARCH_6M__)
+using Transform = TransformHalves;
+#else
+using Transform = TransformWide;
+#endif
+
+// The transform's rotation split as above and its translation saturated to int32 (once a frame).
+void set_transform(const RigidTransform& o2c, TransformHalves& t);
+void set_transform(const RigidTransform& o2c, TransformWide& t);
 
 // A positive quantity as a normalised 32-bit mantissa: v = m * 2^e, m in [2^31, 2^32).
 struct Mantissa {
@@ -130,7 +167,7 @@ inline int32_t project_axis_unnormalised(int32_t x, int32_t kp, int kshift, bool
 
 // Camera space to the record: outcode, and for a vertex inside every clip
 // plane the projection (rounded to the sub-pixel grid) and the depth.
-inline void project(const View& v, Vec3i c, Record& r) {
+__attribute__((always_inline)) inline void project(const View& v, Vec3i c, Record& r) {
     const int32_t w = -c.z;
     r.w = w;
     uint8_t code = w < v.znear ? 1u : 0u;
@@ -194,6 +231,15 @@ inline void project(const View& v, Vec3i c, Record& r) {
         if (e < 0) z = kDepthMax;
     }
     r.depth = static_cast<depth_t>(z >= kDepthMax ? kDepthMax - 1 : z);  // kDepthMax is the cleared value
+}
+
+// A mesh vertex (object space, MU) through the stage into its record: one
+// call with the transform and the projection inline, the position by
+// reference (a Vec3i by value and as a result goes through the stack). With
+// TransformWide and light_vertex (pipeline.cpp): gouraud frame 3 M3 2.942 ->
+// 2.827 M, M0 4.352 -> 4.241 M instructions (mcu-profile).
+__attribute__((noinline)) inline void transform_project(const View& v, const Vec3i& p, Record& r) {
+    project(v, v.object_to_camera.apply(p), r);
 }
 
 }  // namespace vertex
