@@ -23,6 +23,26 @@ TEST(RshiftRound, ExhaustiveInt16AgainstDouble) {
         }
 }
 
+// The 32-bit form against the 64-bit sum it replaced, over the whole int32
+// range: its edges, and random values of every magnitude, every shift.
+TEST(RshiftRound, Int32AgainstTheWideSum) {
+    std::mt19937 rng(5);
+    auto check = [](int32_t v, int shift) {
+        const int64_t wide = (static_cast<int64_t>(v) + (int64_t{1} << (shift - 1))) >> shift;
+        ASSERT_EQ(qr::rshift_round(v, shift), wide) << v << " >> " << shift;
+    };
+    for (int shift = 1; shift <= 31; ++shift) {
+        for (const int32_t v : {INT32_MIN, INT32_MIN + 1, INT32_MAX, INT32_MAX - 1, 0, 1, -1})
+            check(v, shift);
+        for (int i = 0; i < 20000; ++i) check(static_cast<int32_t>(rng() >> (rng() % 32)) * ((i & 1) ? -1 : 1), shift);
+        for (const int64_t m : {-7, -5, -3, -1, 1, 3, 5, 7})  // the ties m 2^(shift - 1), m odd, and beside them
+            for (const int64_t d : {-1, 0, 1}) {
+                const int64_t v = m * (int64_t{1} << (shift - 1)) + d;
+                if (v >= INT32_MIN && v <= INT32_MAX) check(static_cast<int32_t>(v), shift);
+            }
+    }
+}
+
 TEST(ColourStore, ExhaustiveQ16ToU8) {
     // Every Q16 input from -2 to +4: clamp to [0, 1], then round(c * 255).
     for (int32_t c = -(2 << 16); c <= (4 << 16); ++c) {

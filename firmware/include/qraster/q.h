@@ -55,10 +55,13 @@ typedef uint32_t depth_t;  // 24 significant bits: the interpolants are limited 
 #endif
 constexpr uint32_t kDepthMax = (1u << QR_DEPTH_BITS) - 1u;
 
-// Round-to-nearest arithmetic shift right (ties toward +infinity), for shift >= 1.
+// Round-to-nearest arithmetic shift right (ties toward +infinity), for shift
+// in 1..31: floor((v + 2^(shift - 1)) / 2^shift) is floor(v / 2^shift) plus
+// bit shift - 1 of v, in 32 bits for every v (the 64-bit sum cost 6
+// instructions a call on the M3, 11 on the M0: position_lu, mcu-profile).
 // Written without shifting negative values left, so UBSan stays quiet.
 constexpr int32_t rshift_round(int32_t v, int shift) {
-    return static_cast<int32_t>((static_cast<int64_t>(v) + (int64_t{1} << (shift - 1))) >> shift);
+    return (v >> shift) + ((v >> (shift - 1)) & 1);
 }
 constexpr int64_t rshift_round64(int64_t v, int shift) {
     return (v + (int64_t{1} << (shift - 1))) >> shift;
