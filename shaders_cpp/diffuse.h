@@ -19,7 +19,7 @@ struct DiffuseShader {
     static const int32_t* attributes(const Uniforms&, uint16_t, const VertexData& d, int32_t*) { return d.rgb; }
 
     static void vertex(const Uniforms& u, const VertexIn& in, VertexData& out) {
-        const Vec3s l = normalize_q14(sub(u.light_in_object, position_lu(in.position)));
+        const Vec3s l = normalize_q14_inline(sub(u.light_in_object, position_lu(in.position)));
         phong_light(u.material, in.normal, l, Vec3s{0, 0, 0}, false, out.rgb);
     }
 };

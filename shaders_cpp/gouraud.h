@@ -19,14 +19,26 @@ struct GouraudShader {
     static constexpr int kAttributes = 3;
     static const int32_t* attributes(const Uniforms&, uint16_t, const VertexData& d, int32_t*) { return d.rgb; }
 
+    // normalize_q14 inline on the M3 (no call, the vectors in registers:
+    // gouraud frame 3 2.820 -> 2.797 M instructions), a call on ARMv6-M, whose
+    // eight low registers two inline copies overflow (M0 frame 3: the vertex
+    // stage about 27 k instructions more inline, mcu-profile).
+    static Vec3s unit(Vec3i v) {
+#if defined(__ARM_ARCH_6M__)
+        return normalize_q14(v);
+#else
+        return normalize_q14_inline(v);
+#endif
+    }
+
     static void vertex(const Uniforms& u, const VertexIn& in, VertexData& out) {
         const Vec3i p = position_lu(in.position);
-        const Vec3s l = normalize_q14(sub(u.light_in_object, p));
+        const Vec3s l = unit(sub(u.light_in_object, p));
         // The light behind the surface: phong_light's colour is the ambient
         // term alone, without V (the dark side, about half the lit vertices).
         const int32_t nl = n_dot_l_q14(in.normal, l);
         if (nl <= 0 && !u.material.specular_behind) return compose(u.material, nl, 0, out.rgb);
-        const Vec3s v = normalize_q14(sub(u.eye_in_object, p));
+        const Vec3s v = unit(sub(u.eye_in_object, p));
         phong_light(u.material, in.normal, l, v, nl, true, out.rgb);
     }
 };
