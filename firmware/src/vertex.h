@@ -30,15 +30,22 @@ struct TransformHalves {
 
     __attribute__((always_inline)) Vec3i apply(Vec3i p) const {
         const int32_t ph[3] = {p.x >> 8, p.y >> 8, p.z >> 8};
-        const int32_t pl[3] = {p.x & 255, p.y & 255, p.z & 255};
+        const uint32_t pu[3] = {static_cast<uint32_t>(p.x), static_cast<uint32_t>(p.y), static_cast<uint32_t>(p.z)};
         int32_t r[3];
         for (int i = 0; i < 3; ++i) {
             const int32_t a = rh[i][0] * ph[0] + rh[i][1] * ph[1] + rh[i][2] * ph[2];  // |a| < 2^30.8
-            const int32_t b = rh[i][0] * pl[0] + rh[i][1] * pl[1] + rh[i][2] * pl[2];  // < 2^24.6
             const int32_t c = rl[i][0] * ph[0] + rl[i][1] * ph[1] + rl[i][2] * ph[2];  // < 2^30.6
-            // R p / 2^30 = a / 2^7 + b / 2^15 + c / 2^22
-            const int32_t frac = ((a & 127) << 8) + b + (c >> 7);
-            r[i] = (a >> 7) + ((frac + (1 << 14)) >> 15) + t[i];
+            // R p / 2^30 = a / 2^7 + b / 2^15 + c / 2^22, b = Rh pl < 2^24.6:
+            // frac = ((a & 127) << 8) + b + (c >> 7). Its first two terms are
+            // 2^8 a + b - 2^15 (a >> 7) = Rh p - 2^15 (a >> 7), which fits
+            // int32, so Rh p modulo 2^32 gives them (p itself, not pl; no mask).
+            const uint32_t s = static_cast<uint32_t>(rh[i][0]) * pu[0] + static_cast<uint32_t>(rh[i][1]) * pu[1] +
+                               static_cast<uint32_t>(rh[i][2]) * pu[2];  // Rh p modulo 2^32
+            const int32_t h = a >> 7;
+            const int32_t frac = static_cast<int32_t>(s - (static_cast<uint32_t>(h) << 15)) + (c >> 7);
+            // (frac + 2^14) >> 15 as ((frac >> 14) + 1) >> 1, the same floor
+            // without the constant (two Thumb-1 instructions a row to build).
+            r[i] = h + (((frac >> 14) + 1) >> 1) + t[i];
         }
         return {r[0], r[1], r[2]};
     }
