@@ -114,12 +114,16 @@ struct Record {
     uint32_t rw;      // 1/w = rw * 2^-(rw_shift), rw in [2^31, 2^32)
     depth_t depth;    // 0 = nearest
     uint8_t outcode;  // clip planes the vertex is outside of (bit 0: near)
-    uint8_t rw_shift_state;  // bits 0-5: rw_shift - 32; bits 6-7: kProjected / kLit
+    uint8_t rw_shift_state;  // bits 2-7: rw_shift (32..63); bits 0-1: kProjected / kLit
 };
 static_assert(sizeof(Record) == (QR_DEPTH_BITS == 16 ? 20 : 24), "Record layout");
-constexpr uint8_t kProjected = 0x40, kLit = 0x80, kStateMask = 0xC0;
+constexpr uint8_t kProjected = 0x01, kLit = 0x02, kStateMask = 0x03;
 
-inline int rw_shift(const Record& r) { return (r.rw_shift_state & 0x3F) + 32; }
+// The shift above the flags: one shift to read, where shift - 32 below them
+// took a mask and an add, three instructions on ARMv6-M (shader_in reads it
+// for every corner: gouraud frame 3 M0 4.202 -> 4.185 M, M3 2.784 -> 2.781 M
+// instructions, mcu-profile).
+inline int rw_shift(const Record& r) { return r.rw_shift_state >> 2; }
 
 // x * 2^s for s of either sign (s <= 31), arithmetic.
 inline int32_t shift_by(int32_t x, int s) { return s >= 0 ? x * (1 << s) : x >> -s; }
@@ -194,7 +198,7 @@ __attribute__((always_inline)) inline void project(const View& v, Vec3i c, Recor
     const Recip rw = recip(static_cast<uint32_t>(w));
 #endif
     r.rw = rw.m;
-    r.rw_shift_state = static_cast<uint8_t>(kProjected | (rw.shift - 32));
+    r.rw_shift_state = static_cast<uint8_t>(kProjected | (rw.shift << 2));
     // f x / w: k = f / w as a mantissa, x normalised so the product keeps 30 bits.
     const uint32_t k = umul_hi(v.focal.m, rw.m);  // f/w = k 2^(32 + e_f - shift)
     const int kshift = rw.shift - 32 - v.focal.e;  // f/w = k 2^-kshift
