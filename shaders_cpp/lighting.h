@@ -48,15 +48,23 @@ inline int32_t n_dot_l_q14(Vec3s n, Vec3s l) { return (n.x * l.x + n.y * l.y + n
 
 // Unit N, L, V (Q14) and nl = n_dot_l_q14(N, L) to the colour, Q16 levels:
 // the per-vertex programs and the fragment programs' fallback.
+// A component of d at least m.spec_end_d_q14 in magnitude puts u past the
+// pow table's end (spec 0): the squares, the lookup and compose's specular
+// products are skipped there, most lit vertices away from the highlight
+// (gouraud frame 3: M3 2.781 -> 2.762 M, M0 4.185 -> 4.163 M, mcu-profile).
 inline void phong_light(const MaterialLevels& m, Vec3s n, Vec3s l, Vec3s v, int32_t nl, bool specular, int32_t rgb[3]) {
-    uint32_t spec = 0;
     if (specular && (nl > 0 || m.specular_behind)) {
         const int32_t k = 2 * nl;  // d = 2 (N.L) N - L - V
-        const uint32_t u = u_from_d(((k * n.x) >> 14) - l.x - v.x, ((k * n.y) >> 14) - l.y - v.y,
-                                    ((k * n.z) >> 14) - l.z - v.z);
-        spec = pow_lookup_u(*m.pow, u);
+        const int32_t dx = ((k * n.x) >> 14) - l.x - v.x, dy = ((k * n.y) >> 14) - l.y - v.y,
+                      dz = ((k * n.z) >> 14) - l.z - v.z;
+        // |d_i| < e as d_i + e - 1 in [0, 2 e - 2], unsigned: one compare each.
+        const uint32_t e1 = static_cast<uint32_t>(m.spec_end_d_q14 - 1), w = 2 * e1;
+        if (static_cast<uint32_t>(dx) + e1 <= w && static_cast<uint32_t>(dy) + e1 <= w && static_cast<uint32_t>(dz) + e1 <= w) {
+            const uint32_t spec = pow_lookup_u(*m.pow, u_from_d(dx, dy, dz));
+            if (spec) return compose(m, nl, spec, rgb);
+        }
     }
-    compose(m, nl, spec, rgb);
+    compose(m, nl, 0, rgb);
 }
 inline void phong_light(const MaterialLevels& m, Vec3s n, Vec3s l, Vec3s v, bool specular, int32_t rgb[3]) {
     phong_light(m, n, l, v, n_dot_l_q14(n, l), specular, rgb);
@@ -99,6 +107,11 @@ inline MaterialLevels material_levels(const FixedMaterial& fm) {
         (mid * mid <= x ? lo : hi) = mid;
     }
     m.pow_end_d_q14 = static_cast<int32_t>(lo + 1);  // rounded up
+    // phong_light's test: |d_i| >= e gives u_from_d's |d|^2 >= e^2 (e is below
+    // its clamp, 2^15 - 1) and u = |d|^2 >> 9 at least u_end (e = pow_end:
+    // e^2 > 2 u_end 2^8) or at least 2^20 (e = 23171: 23171^2 >= 2^29), where
+    // pow_lookup_u gives 0 either way.
+    m.spec_end_d_q14 = m.pow_end_d_q14 < 23171 ? m.pow_end_d_q14 : 23171;
     return m;
 }
 

@@ -43,6 +43,7 @@ struct MaterialLevels {
     int diffuse_shift, specular_shift;
     const PowTable* pow;
     int32_t pow_end_d_q14;  // |d| = sqrt(2 u) where the pow table ends (x^s is 0 beyond), Q14
+    int32_t spec_end_d_q14;  // min(pow_end_d_q14, 23171): a |component| of d this large gives spec 0 (phong_light)
     bool specular_behind;   // FixedMaterial::specular_behind
 };
 

@@ -59,6 +59,46 @@ void expect_targets(const Scene& s, const std::string& what, int max_coverage_di
     }
 }
 
+// phong_light's shortcut (a component of d at least spec_end_d_q14: spec 0
+// without the squares and the lookup) against the plain form it replaced, for
+// random unit N, L, V (and d near the cut-off in every direction), shininess
+// from 1 to 10000, the light behind the surface either way.
+TEST(HardCase, SpecularCutOffGivesThePlainFormsBits) {
+    std::mt19937 rng(31);
+    std::normal_distribution<double> g(0.0, 1.0);
+    auto random_unit = [&]() { return unit(glm::dvec3(g(rng), g(rng), g(rng))); };
+    for (double sh : {1.0, 5.0, 30.0, 100.0, 1000.0, 10000.0})
+        for (const bool behind : {false, true}) {
+            auto c = material_scene(sh);
+            qr::FixedMaterial fm = c->fixed.meshes[0].material;
+            fm.specular_behind = behind;
+            const qr::MaterialLevels m = qr::material_levels(fm);
+            ASSERT_LE(m.spec_end_d_q14, 23171);
+            for (int i = 0; i < 200000; ++i) {
+                const qr::Vec3s n = random_unit(), l = random_unit();
+                qr::Vec3s v = random_unit();
+                if (i & 1) {  // V near R, |R - V| near the table's end
+                    const int32_t k = 2 * qr::n_dot_l_q14(n, l);
+                    const glm::dvec3 r(((k * n.x) >> 14) - l.x, ((k * n.y) >> 14) - l.y, ((k * n.z) >> 14) - l.z);
+                    const glm::dvec3 off(g(rng), g(rng), g(rng));
+                    const double want = m.pow_end_d_q14 * (0.9 + 0.2 * (rng() % 1000) / 1000.0);
+                    v = unit(r / 16384.0 + off / glm::length(off) * want / 16384.0);
+                }
+                const int32_t nl = qr::n_dot_l_q14(n, l);
+                uint32_t spec = 0;
+                if (nl > 0 || m.specular_behind) {
+                    const int32_t k = 2 * nl;
+                    spec = qr::pow_lookup_u(*m.pow, qr::u_from_d(((k * n.x) >> 14) - l.x - v.x, ((k * n.y) >> 14) - l.y - v.y,
+                                                                 ((k * n.z) >> 14) - l.z - v.z));
+                }
+                int32_t want[3], got[3];
+                qr::compose(m, nl, spec, want);
+                qr::phong_light(m, n, l, v, nl, true, got);
+                for (int j = 0; j < 3; ++j) ASSERT_EQ(got[j], want[j]) << "s " << sh << " i " << i;
+            }
+        }
+}
+
 // 1. Grazing light: N.L a few units either side of 0.
 TEST(HardCase, GrazingLightNeverNegativeAndNoHighlightFromBehind) {
     auto c = material_scene(100);
