@@ -38,8 +38,11 @@ struct GouraudShader {
         // term alone, without V (the dark side, about half the lit vertices).
         const int32_t nl = n_dot_l_q14(in.normal, l);
         if (nl <= 0 && !u.material.specular_behind) return compose(u.material, nl, 0, out.rgb);
-        const Vec3s v = unit(sub(u.eye_in_object, p));
-        phong_light(u.material, in.normal, l, v, nl, true, out.rgb);
+        // The reflection away from the eye: no highlight, and no V either
+        // (gouraud frame 3: M3 2.762 -> 2.752 M, M0 4.163 -> 4.148 M, mcu-profile).
+        const Vec3i e = sub(u.eye_in_object, p);
+        if (specular_cut_by_signs(u.material, in.normal, l, nl, e)) return compose(u.material, nl, 0, out.rgb);
+        phong_light(u.material, in.normal, l, unit(e), nl, true, out.rgb);
     }
 };
 

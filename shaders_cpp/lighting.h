@@ -48,6 +48,21 @@ inline int32_t n_dot_l_q14(Vec3s n, Vec3s l) { return (n.x * l.x + n.y * l.y + n
 
 // Unit N, L, V (Q14) and nl = n_dot_l_q14(N, L) to the colour, Q16 levels:
 // the per-vertex programs and the fragment programs' fallback.
+// phong_light's cut-off decided before V is normalised, from the signs of
+// E = eye - P: normalize_q14(E)'s components have E's signs (or are 0), so
+// where r = 2 (N.L) N - L has a component of at least spec_end_d_q14 in
+// magnitude against E's sign (or with E's 0) that component of d = r - V is
+// at least as large, and phong_light gives spec 0. True: the specular term is
+// 0 (V is not needed); false: no conclusion.
+inline bool specular_cut_by_signs(const MaterialLevels& m, Vec3s n, Vec3s l, int32_t nl, Vec3i e) {
+    const int32_t k = 2 * nl, end = m.spec_end_d_q14;
+    const int32_t r[3] = {((k * n.x) >> 14) - l.x, ((k * n.y) >> 14) - l.y, ((k * n.z) >> 14) - l.z};
+    const int32_t ec[3] = {e.x, e.y, e.z};
+    for (int i = 0; i < 3; ++i)
+        if ((r[i] >= end && ec[i] <= 0) || (r[i] <= -end && ec[i] >= 0)) return true;
+    return false;
+}
+
 // A component of d at least m.spec_end_d_q14 in magnitude puts u past the
 // pow table's end (spec 0): the squares, the lookup and compose's specular
 // products are skipped there, most lit vertices away from the highlight

@@ -62,7 +62,9 @@ void expect_targets(const Scene& s, const std::string& what, int max_coverage_di
 // phong_light's shortcut (a component of d at least spec_end_d_q14: spec 0
 // without the squares and the lookup) against the plain form it replaced, for
 // random unit N, L, V (and d near the cut-off in every direction), shininess
-// from 1 to 10000, the light behind the surface either way.
+// from 1 to 10000, the light behind the surface either way; and
+// specular_cut_by_signs (the same cut before V, from E's signs) never cutting
+// a highlight.
 TEST(HardCase, SpecularCutOffGivesThePlainFormsBits) {
     std::mt19937 rng(31);
     std::normal_distribution<double> g(0.0, 1.0);
@@ -74,6 +76,7 @@ TEST(HardCase, SpecularCutOffGivesThePlainFormsBits) {
             fm.specular_behind = behind;
             const qr::MaterialLevels m = qr::material_levels(fm);
             ASSERT_LE(m.spec_end_d_q14, 23171);
+            int cuts = 0;
             for (int i = 0; i < 200000; ++i) {
                 const qr::Vec3s n = random_unit(), l = random_unit();
                 qr::Vec3s v = random_unit();
@@ -95,7 +98,21 @@ TEST(HardCase, SpecularCutOffGivesThePlainFormsBits) {
                 qr::compose(m, nl, spec, want);
                 qr::phong_light(m, n, l, v, nl, true, got);
                 for (int j = 0; j < 3; ++j) ASSERT_EQ(got[j], want[j]) << "s " << sh << " i " << i;
+                // The cut decided from E = eye - P's signs: where it holds, the
+                // colour with V = normalize_q14(E) has no specular term. E along
+                // V at any magnitude, a component zeroed now and then.
+                const int mag = static_cast<int>(rng() % 17);
+                qr::Vec3i e{v.x * (1 << mag) + static_cast<int32_t>(rng() % 7) - 3, v.y * (1 << mag), v.z * (1 << mag)};
+                if (i % 5 == 0) (i % 3 == 0 ? e.x : i % 3 == 1 ? e.y : e.z) = 0;
+                if ((nl > 0 || m.specular_behind) && qr::specular_cut_by_signs(m, n, l, nl, e)) {
+                    int32_t cut[3], full[3];
+                    qr::compose(m, nl, 0, cut);
+                    qr::phong_light(m, n, l, qr::normalize_q14(e), nl, true, full);
+                    for (int j = 0; j < 3; ++j) ASSERT_EQ(full[j], cut[j]) << "s " << sh << " i " << i;
+                    ++cuts;
+                }
             }
+            if (sh >= 100) EXPECT_GT(cuts, 10000) << "s " << sh;  // exercised (a table ending at |d| > 1.4 never cuts)
         }
 }
 
