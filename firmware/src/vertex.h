@@ -4,6 +4,7 @@
 // per-vertex work uses 32x32->32 products and umul_hi/smul_hi only (and,
 // where one instruction does it, the transform's 32x32->64 multiply-accumulates).
 #pragma once
+#include <stddef.h>
 #include <stdint.h>
 
 #include "qraster/clip.h"
@@ -25,10 +26,16 @@ constexpr int kHalf = kOne >> 1;
 // within 0.03 MU of the exact rounding (far below a sub-pixel, 2^8 MU).
 // The form of ARMv6-M (no 32x32->64 product); TransformWide gives the same bits.
 struct TransformHalves {
-    int32_t rh[3][3], rl[3][3];
-    int32_t t[3];  // MU (saturated to int32)
+    int32_t rh[3][3], rl[3][3];  // at 0 and 36 (apply_thumb's offsets)
+    int32_t t[3];                // MU (saturated to int32), at 72
 
-    __attribute__((always_inline)) Vec3i apply(Vec3i p) const {
+#if defined(__ARM_ARCH_6M__) && defined(__GNUC__)
+    __attribute__((always_inline)) Vec3i apply(const Vec3i& p) const { return apply_thumb(p); }
+#else
+    __attribute__((always_inline)) Vec3i apply(const Vec3i& p) const { return apply_cpp(p); }
+#endif
+
+    __attribute__((always_inline)) Vec3i apply_cpp(const Vec3i& p) const {
         const int32_t ph[3] = {p.x >> 8, p.y >> 8, p.z >> 8};
         const uint32_t pu[3] = {static_cast<uint32_t>(p.x), static_cast<uint32_t>(p.y), static_cast<uint32_t>(p.z)};
         int32_t r[3];
@@ -49,7 +56,72 @@ struct TransformHalves {
         }
         return {r[0], r[1], r[2]};
     }
+
+#if defined(__ARM_ARCH_6M__) && defined(__GNUC__)
+    // apply_cpp in Thumb-1, the same operations modulo 2^32 in the same
+    // order of terms: column by column, ph_j (then p_j) in r5 kept across
+    // the three rows' products, so no product needs a copy of an operand
+    // (MULS overwrites one); a in r2-r4, c and then frac in r8-r10. GCC's code
+    // took about 153 instructions a vertex, this 126 (M0 gouraud frame 3:
+    // TransformHalves::apply 146 k -> 122 k, frame 4.148 -> 4.106 M,
+    // mcu-profile). r7 is not used.
+    __attribute__((always_inline)) Vec3i apply_thumb(const Vec3i& p) const {
+        register const TransformHalves* r0 __asm("r0") = this;
+        register const Vec3i* r1 __asm("r1") = &p;
+        register int32_t r2 __asm("r2"), r3 __asm("r3"), r4 __asm("r4");
+#define QR_TH_COLUMN(P, RH0, RH1, RH2, RL0, RL1, RL2)                  \
+        "ldr r5, [r1, #" P "]\n\t"                                       \
+        "asrs r5, r5, #8\n\t"                                            \
+        "ldr r6, [r0, #" RH0 "]\n\t" "muls r6, r5\n\t" "adds r2, r2, r6\n\t" \
+        "ldr r6, [r0, #" RL0 "]\n\t" "muls r6, r5\n\t" "add r8, r6\n\t"      \
+        "ldr r6, [r0, #" RH1 "]\n\t" "muls r6, r5\n\t" "adds r3, r3, r6\n\t" \
+        "ldr r6, [r0, #" RL1 "]\n\t" "muls r6, r5\n\t" "add r9, r6\n\t"      \
+        "ldr r6, [r0, #" RH2 "]\n\t" "muls r6, r5\n\t" "adds r4, r4, r6\n\t" \
+        "ldr r6, [r0, #" RL2 "]\n\t" "muls r6, r5\n\t" "add r10, r6\n\t"
+#define QR_TH_FRAC(A, C)                                                 \
+        "asrs " A ", " A ", #7\n\t"             /* h = a >> 7 */            \
+        "mov r6, " C "\n\t" "asrs r6, r6, #7\n\t" /* c >> 7 */             \
+        "lsls r5, " A ", #15\n\t" "subs r6, r6, r5\n\t" "mov " C ", r6\n\t"
+#define QR_TH_S(P, RH0, RH1, RH2)                                        \
+        "ldr r5, [r1, #" P "]\n\t"                                       \
+        "ldr r6, [r0, #" RH0 "]\n\t" "muls r6, r5\n\t" "add r8, r6\n\t"      \
+        "ldr r6, [r0, #" RH1 "]\n\t" "muls r6, r5\n\t" "add r9, r6\n\t"      \
+        "ldr r6, [r0, #" RH2 "]\n\t" "muls r6, r5\n\t" "add r10, r6\n\t"
+#define QR_TH_ROUND(A, C, T)                                             \
+        "mov r6, " C "\n\t" "asrs r6, r6, #14\n\t" "adds r6, r6, #1\n\t"   \
+        "asrs r6, r6, #1\n\t" "adds " A ", " A ", r6\n\t"                    \
+        "ldr r6, [r0, #" T "]\n\t" "adds " A ", " A ", r6\n\t"
+        __asm(".syntax unified\n\t"
+              // the first column starts the sums
+              "ldr r5, [r1, #0]\n\t"
+              "asrs r5, r5, #8\n\t"
+              "ldr r2, [r0, #0]\n\t" "muls r2, r5\n\t"
+              "ldr r6, [r0, #36]\n\t" "muls r6, r5\n\t" "mov r8, r6\n\t"
+              "ldr r3, [r0, #12]\n\t" "muls r3, r5\n\t"
+              "ldr r6, [r0, #48]\n\t" "muls r6, r5\n\t" "mov r9, r6\n\t"
+              "ldr r4, [r0, #24]\n\t" "muls r4, r5\n\t"
+              "ldr r6, [r0, #60]\n\t" "muls r6, r5\n\t" "mov r10, r6\n\t"
+              QR_TH_COLUMN("4", "4", "16", "28", "40", "52", "64")
+              QR_TH_COLUMN("8", "8", "20", "32", "44", "56", "68")
+              // frac without Rh p: (c >> 7) - 2^15 h
+              QR_TH_FRAC("r2", "r8") QR_TH_FRAC("r3", "r9") QR_TH_FRAC("r4", "r10")
+              // + Rh p modulo 2^32
+              QR_TH_S("0", "0", "12", "24") QR_TH_S("4", "4", "16", "28") QR_TH_S("8", "8", "20", "32")
+              // h + (((frac >> 14) + 1) >> 1) + t
+              QR_TH_ROUND("r2", "r8", "72") QR_TH_ROUND("r3", "r9", "76") QR_TH_ROUND("r4", "r10", "80")
+              ".syntax divided\n\t"
+              : "=&l"(r2), "=&l"(r3), "=&l"(r4)
+              : "l"(r0), "l"(r1)
+              : "r5", "r6", "r8", "r9", "r10", "cc", "memory");  // reads *this and p
+#undef QR_TH_COLUMN
+#undef QR_TH_FRAC
+#undef QR_TH_S
+#undef QR_TH_ROUND
+        return {r2, r3, r4};
+    }
+#endif
 };
+static_assert(offsetof(TransformHalves, rl) == 36 && offsetof(TransformHalves, t) == 72, "apply_thumb's offsets");
 
 // TransformHalves' bits in 32x32->64 multiply-accumulates (one SMLAL each on
 // ARMv7-M). With S = 2^8 a + b = Rh p, its result is floor((S + floor(c / 2^7)
@@ -62,7 +134,7 @@ struct TransformWide {
     int32_t rh7[3][3];  // Rh 2^7
     int64_t base[3];    // t 2^22 + 2^21 (t in MU, saturated to int32)
 
-    __attribute__((always_inline)) Vec3i apply(Vec3i p) const {
+    __attribute__((always_inline)) Vec3i apply(const Vec3i& p) const {
         const int32_t ph[3] = {p.x >> 8, p.y >> 8, p.z >> 8};
         const int32_t pl[3] = {p.x & 255, p.y & 255, p.z & 255};
         int32_t out[3];
