@@ -48,15 +48,38 @@ inline int32_t n_dot_l_q14(Vec3s n, Vec3s l) { return (n.x * l.x + n.y * l.y + n
 
 // Unit N, L, V (Q14) and nl = n_dot_l_q14(N, L) to the colour, Q16 levels:
 // the per-vertex programs and the fragment programs' fallback.
+// phong_light's cut-off decided before V is normalised, from the signs of
+// E = eye - P: normalize_q14(E)'s components have E's signs (or are 0), so
+// where r = 2 (N.L) N - L has a component of at least spec_end_d_q14 in
+// magnitude against E's sign (or with E's 0) that component of d = r - V is
+// at least as large, and phong_light gives spec 0. True: the specular term is
+// 0 (V is not needed); false: no conclusion.
+inline bool specular_cut_by_signs(const MaterialLevels& m, Vec3s n, Vec3s l, int32_t nl, Vec3i e) {
+    const int32_t k = 2 * nl, end = m.spec_end_d_q14;
+    const int32_t r[3] = {((k * n.x) >> 14) - l.x, ((k * n.y) >> 14) - l.y, ((k * n.z) >> 14) - l.z};
+    const int32_t ec[3] = {e.x, e.y, e.z};
+    for (int i = 0; i < 3; ++i)
+        if ((r[i] >= end && ec[i] <= 0) || (r[i] <= -end && ec[i] >= 0)) return true;
+    return false;
+}
+
+// A component of d at least m.spec_end_d_q14 in magnitude puts u past the
+// pow table's end (spec 0): the squares, the lookup and compose's specular
+// products are skipped there, most lit vertices away from the highlight
+// (gouraud frame 3: M3 2.781 -> 2.762 M, M0 4.185 -> 4.163 M, mcu-profile).
 inline void phong_light(const MaterialLevels& m, Vec3s n, Vec3s l, Vec3s v, int32_t nl, bool specular, int32_t rgb[3]) {
-    uint32_t spec = 0;
     if (specular && (nl > 0 || m.specular_behind)) {
         const int32_t k = 2 * nl;  // d = 2 (N.L) N - L - V
-        const uint32_t u = u_from_d(((k * n.x) >> 14) - l.x - v.x, ((k * n.y) >> 14) - l.y - v.y,
-                                    ((k * n.z) >> 14) - l.z - v.z);
-        spec = pow_lookup_u(*m.pow, u);
+        const int32_t dx = ((k * n.x) >> 14) - l.x - v.x, dy = ((k * n.y) >> 14) - l.y - v.y,
+                      dz = ((k * n.z) >> 14) - l.z - v.z;
+        // |d_i| < e as d_i + e - 1 in [0, 2 e - 2], unsigned: one compare each.
+        const uint32_t e1 = static_cast<uint32_t>(m.spec_end_d_q14 - 1), w = 2 * e1;
+        if (static_cast<uint32_t>(dx) + e1 <= w && static_cast<uint32_t>(dy) + e1 <= w && static_cast<uint32_t>(dz) + e1 <= w) {
+            const uint32_t spec = pow_lookup_u(*m.pow, u_from_d(dx, dy, dz));
+            if (spec) return compose(m, nl, spec, rgb);
+        }
     }
-    compose(m, nl, spec, rgb);
+    compose(m, nl, 0, rgb);
 }
 inline void phong_light(const MaterialLevels& m, Vec3s n, Vec3s l, Vec3s v, bool specular, int32_t rgb[3]) {
     phong_light(m, n, l, v, n_dot_l_q14(n, l), specular, rgb);
@@ -95,6 +118,11 @@ inline MaterialLevels material_levels(const FixedMaterial& fm) {
     const uint64_t x = 2 * u_end << 8;  // (|d| as Q14)^2
     const uint32_t root = isqrt64(x);
     m.pow_end_d_q14 = static_cast<int32_t>((root < (1u << 20) ? root : (1u << 20) - 1) + 1);  // rounded up
+    // phong_light's test: |d_i| >= e gives u_from_d's |d|^2 >= e^2 (e is below
+    // its clamp, 2^15 - 1) and u = |d|^2 >> 9 at least u_end (e = pow_end:
+    // e^2 > 2 u_end 2^8) or at least 2^20 (e = 23171: 23171^2 >= 2^29), where
+    // pow_lookup_u gives 0 either way.
+    m.spec_end_d_q14 = m.pow_end_d_q14 < 23171 ? m.pow_end_d_q14 : 23171;
     return m;
 }
 
