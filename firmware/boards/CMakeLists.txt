@@ -296,11 +296,11 @@ elseif(QR_BOARD STREQUAL "lm3s6965evb")
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_failure.cmake)
 elseif(QR_BOARD STREQUAL "microbit")
   # --- BBC micro:bit (nRF51822, 16 KB RAM): strips sent as a panel receives them --
-  # The stack's measured high-water mark is 5,276 B (report.txt's
+  # The stack's measured high-water mark is 5,132 B (report.txt's
   # stack_used), nearly all of it the core's triangle, draw and traverse
-  # frames (phong's); 5,664 B, what the 16 KB leave beside the 10,720 B of
-  # bss with the clusters of 8 triangles, leave it 388 B.
-  set(QR_MICROBIT_STACK_BYTES 5664 CACHE STRING "microbit: bytes of the 16 KB of RAM reserved for the stack")
+  # frames (phong's); 5,648 B, what the 16 KB leave beside the 10,736 B of
+  # bss with the clusters of 8 triangles, leave it 516 B.
+  set(QR_MICROBIT_STACK_BYTES 5648 CACHE STRING "microbit: bytes of the 16 KB of RAM reserved for the stack")
   set(QR_MICROBIT_SIZE 240x240)
   set(QR_MICROBIT_RAM 16384)
   if(NOT QR_PIPELINE_FORMATS STREQUAL "RGB565")

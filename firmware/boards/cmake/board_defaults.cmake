@@ -14,9 +14,9 @@ set(QR_DEFAULT_MICROBIT_CACHE_SLOTS 16)
 # vertices stay in the 16 records while its triangles are drawn. Measured
 # on the micro:bit (report.txt, pose 0, diffuse / gouraud / phong, M0):
 # 12.293 / 12.576 / 16.212 M instructions with 16, 11.768 / 12.054 / 15.687 M
-# with 8, whose 460 clusters' rows take 920 B more of bss (10,720 B): the
-# stack reserve (firmware/boards/CMakeLists.txt) is then 5,664 B, 388 B
-# above the stack's high-water mark. (An earlier sweep, on the core of
+# with 8, whose 460 clusters' rows take 920 B more of bss (10,720 B then,
+# 10,736 B now): the stack reserve (firmware/boards/CMakeLists.txt) is then
+# 5,648 B, 516 B above the stack's high-water mark. (An earlier sweep, on the core of
 # aab6382 with qraster_mps2_microbit: 15.70 / 16.43 / 19.96 M with 32, 14.92
 # / 15.68 / 19.18 M with 16, 14.13 / 14.86 / 18.40 M with 8, 16.43 / 17.10 /
 # 20.68 M with 64.) The whole frame is fastest with 32.
