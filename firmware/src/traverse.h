@@ -413,9 +413,10 @@ inline void walk(W& w, const Corner c[3], bool bounded) {
 // in the gouraud frame of pose 0) whole in walk_thumb.h.
 inline void find_spans(Walker& w, const Corner c[3], bool bounded) {
 #if defined(QR_WALK_THUMB)
-    static_assert(sizeof(Corner) == 12 && offsetof(Corner, y) == 4 && kSubpixelBits == 8,
-                  "Corner and the sub-pixels as walk_triangle reads them");
-    if (!bounded && walk_triangle(&w, c)) return;
+    // (It reads the corners as 8 sub-pixel bits: other QR_SUBPIXEL_BITS take walk.)
+    static_assert(sizeof(Corner) == 12 && offsetof(Corner, y) == 4, "Corner as walk_triangle reads it");
+    if constexpr (kSubpixelBits == 8)
+        if (!bounded && walk_triangle(&w, c)) return;
 #endif
     walk(w, c, bounded);
 }
