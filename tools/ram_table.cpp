@@ -66,6 +66,7 @@ struct Board {
     int slots;
     int cluster_triangles;  // scene_to_c --cluster-triangles of its scene
     bool strip_extras;      // the triangles' rows and kept triangles (workspace_strip_bytes)
+    bool pixel_core;        // the second core's ring of set-up triangles (qr::PixelQueue)
 };
 
 uint32_t board_workspace(const qr::FixedScene& f, const Board& b) {
@@ -120,12 +121,12 @@ int main(int argc, char** argv) {
 
         // The boards as their presets build them.
         const Board boards[] = {
-            {"mps2-an385 (qraster_mps2)", &kPanels[1], 0, 1, 0, QR_CLUSTER_TRIANGLES, false},
+            {"mps2-an385 (qraster_mps2)", &kPanels[1], 0, 1, 0, QR_CLUSTER_TRIANGLES, false, false},
             {"microbit", &kPanels[1], QR_DEFAULT_STRIP_ROWS, 1, QR_DEFAULT_MICROBIT_CACHE_SLOTS,
-             QR_DEFAULT_MICROBIT_CLUSTER_TRIANGLES, false},
+             QR_DEFAULT_MICROBIT_CLUSTER_TRIANGLES, false, false},
             {"lm3s6965evb", &kPanels[0], QR_DEFAULT_OLED_STRIP_ROWS, 2, QR_DEFAULT_OLED_CACHE_SLOTS, QR_CLUSTER_TRIANGLES,
-             false},
-            {"rp2040-pico (full updates)", &kPanels[1], QR_DEFAULT_PICO_STRIP_ROWS, 2, 0, QR_CLUSTER_TRIANGLES, true},
+             false, false},
+            {"rp2040-pico (full updates)", &kPanels[1], QR_DEFAULT_PICO_STRIP_ROWS, 2, 0, QR_CLUSTER_TRIANGLES, true, true},
         };
         std::printf("\nWhat each board's firmware allocates (its preset's defaults; the workspace for the mode that needs most)\n\n");
         std::printf("| board | frame | rows | colour | depth | workspace | records | total |\n|---|---|---:|---:|---:|---:|---|---:|\n");
@@ -137,7 +138,8 @@ int main(int argc, char** argv) {
             const auto own = b.cluster_triangles == QR_CLUSTER_TRIANGLES ? nullptr
                                                                          : convert_scene(loaded, b.cluster_triangles);
             const uint32_t work = board_workspace(own ? own->fixed : f, b);
-            char records[96];
+            const uint32_t ring = b.pixel_core ? static_cast<uint32_t>(sizeof(qr::PixelQueue)) : 0;
+            char records[128];
             if (b.slots) std::snprintf(records, sizeof records, "cache of %d", b.slots);
             else std::snprintf(records, sizeof records, "one per vertex (%u)%s", f.vertex_count,
                                b.strip_extras ? ", triangle rows, kept triangles" : "");
@@ -145,8 +147,12 @@ int main(int argc, char** argv) {
                 const size_t n = std::strlen(records);
                 std::snprintf(records + n, sizeof records - n, ", clusters of %d", b.cluster_triangles);
             }
+            if (ring) {
+                const size_t n = std::strlen(records);
+                std::snprintf(records + n, sizeof records - n, "; the pixel core's ring, %u", ring);
+            }
             std::printf("| %s | %dx%d %s | %d | %d x %u | %u | %u | %s | %u |\n", b.name, p.w, p.h, p.format, r, b.colour_strips, uint32_t(p.w) * r * p.pixel, depth, work, records,
-                        colour + depth + work);
+                        colour + depth + work + ring);
         }
         return 0;
     } catch (const std::exception& e) {
