@@ -29,7 +29,8 @@ struct Frame {
     std::vector<qr::depth_t> depth;
     uint32_t rasterized = 0, fragments = 0, shaded = 0, clipped = 0;
     uint32_t variant[4] = {0, 0, 0, 0};  // triangles per fragment program
-    uint32_t drawn_there = 0;  // triangles the other thread drew
+    uint32_t drawn_there = 0;  // triangles and clears the other thread drew
+    uint32_t strips = 0;
 };
 
 void yield() { std::this_thread::yield(); }
@@ -61,10 +62,13 @@ Frame render(const qr::FixedScene& scene, qr::Shading sh, int size, int strip, u
     for (int row0 = 0; row0 < size; row0 += strip) {
         const int rows = std::min(strip, size - row0);
         qr::Target t{size, size, f.color.data() + size_t(row0) * size, f.depth.data() + size_t(row0) * size, row0, rows};
-        qr::clear_target(t, qr::pixel_t{});
+        // Cleared to a colour the frame would not have by chance, by the other thread when it draws.
+        if (queued) qr::clear_target(t, qr::pixel_t(0x1234), *q);
+        else qr::clear_target(t, qr::pixel_t(0x1234));
         qr::RenderStats st{};
         EXPECT_TRUE(qr::render_rows(scene, t, work, &st, queued ? q.get() : nullptr));
         f.rasterized += st.rasterized, f.fragments += st.fragments, f.shaded += st.shaded, f.clipped += st.clipped;
+        ++f.strips;
         for (int i = 0; i < 4; ++i) f.variant[i] += st.variant[i];
     }
     if (queued) {
@@ -83,7 +87,7 @@ void expect_same(const qr::FixedScene& scene, qr::Shading sh, int strip, uint32_
     EXPECT_TRUE(one.color == two.color);
     EXPECT_TRUE(one.depth == two.depth);
     EXPECT_EQ(one.rasterized, two.rasterized);
-    EXPECT_EQ(two.drawn_there, two.rasterized);  // every set-up triangle went through the ring
+    EXPECT_EQ(two.drawn_there, two.rasterized + two.strips);  // every set-up triangle and every clear went through the ring
     EXPECT_EQ(one.drawn_there, 0u);
     EXPECT_EQ(one.fragments, two.fragments);
     EXPECT_EQ(one.shaded, two.shaded);

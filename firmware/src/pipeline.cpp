@@ -704,6 +704,31 @@ bool render_rows(const FixedScene& scene, Target& target, Workspace& work, Rende
     return render_rows(scene, target, work, stats, nullptr);
 }
 
+namespace {
+// A clear in the ring (clear_target with a queue).
+struct QueuedClear {
+    pixel_queue::Header h;
+    Target* target;
+    pixel_t background;
+    static void draw(uint8_t* entry, PixelQueue&) {
+        QueuedClear& e = *reinterpret_cast<QueuedClear*>(entry);
+        clear_target(*e.target, e.background);
+    }
+};
+}  // namespace
+
+void clear_target(Target& t, pixel_t background, PixelQueue& q) {
+#if QR_PIXEL_QUEUE
+    static_assert(sizeof(QueuedClear) <= PixelQueue::kSlotBytes, "a clear fits an entry");
+    QueuedClear& e = *reinterpret_cast<QueuedClear*>(pixel_queue::next_free(q));
+    e.h.draw = &QueuedClear::draw, e.target = &t, e.background = background;
+    pixel_queue::put(q);
+#else
+    (void)q;
+    clear_target(t, background);
+#endif
+}
+
 bool render_rows(const FixedScene& scene, Target& target, Workspace& work, RenderStats* stats, PixelQueue* q) {
     FrameState& fs = *static_cast<FrameState*>(work.memory);
     if (fs.magic != kFrameReady || fs.objects != scene.mesh_count || target.width != fs.width ||

@@ -15,7 +15,8 @@
 inline bool render_strip(const qr::FixedScene& scene, qr::Target& strip, qr::Workspace& work, qr::RenderStats& total,
                          uint32_t* ticks, qr::PixelQueue* pixels = nullptr) {
     qr::RenderStats st{};
-    qr::clear_target(strip, qr::pixel_t{});
+    if (pixels) qr::clear_target(strip, qr::pixel_t{}, *pixels);  // (by the pixel core)
+    else qr::clear_target(strip, qr::pixel_t{});
     const uint32_t t0 = ticks ? qr_ticks_now() : 0;
     const bool drawn = qr::render_rows(scene, strip, work, &st, pixels);
     if (ticks) *ticks += qr_ticks_since(t0);

@@ -101,6 +101,11 @@ void reset_pixel_queue(PixelQueue& q);
 uint32_t draw_queued(PixelQueue& q);
 
 inline namespace QR_FORMAT_NAMESPACE {
+// clear_target, by the core that runs draw_queued on q, before the triangles
+// put after it (a strip's clear off the setting-up core's path; the target
+// must stay until the render_rows after it returns). Without QR_PIXEL_QUEUE
+// it clears here.
+void clear_target(Target& t, pixel_t background, PixelQueue& q);
 // render_rows with the pixel stage on the core that runs draw_queued on q
 // (in builds with QR_PIXEL_QUEUE, firmware/CMakeLists.txt; without it, or
 // with a null q, render_rows draws every pixel itself).
