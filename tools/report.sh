@@ -5,7 +5,7 @@
 # qraster_sweep_point; its firmware built for Cortex-M3 and M0 in
 # build/sweep-mcu/<cpu>/<name> and counted under QEMU: the speed axis of the
 # Pareto front), Google Benchmark of the default build, and tools/bench_mcu.sh.
-# About 30 minutes from scratch on 2 idle cores (99 min the last time, on a machine busy with other work).
+# From scratch on 2 cores: 27.8 min at 77c964d; 99 min at f5a734b, on a machine busy with other work.
 # Usage: bash tools/report.sh [--rounds N] [--procs N] [--only a,b] [--no-mcu] ...   (--help)
 # Needs cmake, a C++17 compiler, libbenchmark-dev, gnuplot-nox, python3, arm-none-eabi-gcc and
 # qemu-system-arm (all installed by tools/setup.sh).
