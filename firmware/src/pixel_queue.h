@@ -40,13 +40,13 @@ inline uint8_t* next_free(PixelQueue& q) {
     while (q.head - __atomic_load_n(&q.tail, __ATOMIC_ACQUIRE) >= PixelQueue::kSlots) wait(q);
     return q.slot[q.head & kMask];
 }
-// Triangles put and not yet drawn (the pixel core's backlog, as the producer sees it).
-inline uint32_t waiting(const PixelQueue& q) { return q.head - __atomic_load_n(&q.tail, __ATOMIC_ACQUIRE); }
 // ... and puts it (its stores first).
 inline void put(PixelQueue& q) {
     __atomic_store_n(&q.head, q.head + 1, __ATOMIC_RELEASE);
     signal();
 }
+// Triangles put and not yet drawn (the pixel core's backlog, as the producer sees it).
+inline uint32_t waiting(const PixelQueue& q) { return q.head - __atomic_load_n(&q.tail, __ATOMIC_ACQUIRE); }
 // Waits until the pixel core has drawn every triangle put, then takes its counts.
 inline void drain(PixelQueue& q, RenderStats& st) {
     while (__atomic_load_n(&q.tail, __ATOMIC_ACQUIRE) != q.head) wait(q);
