@@ -80,8 +80,9 @@ bool begin_frame(const FixedScene& scene, const SceneGraph& graph, Shading shadi
 // drawing them (tests/test_pixel_queue.cpp). The two cores share only the
 // ring's entries and the target's pixels, which the pixel core alone writes.
 struct PixelQueue {
-    // A power of two. The Pico's gouraud frame of pose 0 takes 5,347,191
-    // cycles with 8, 5,309,059 with 16 and 5,287,498 with 32 (tools/pico/run.mjs).
+    // A power of two. The Pico's gouraud frame of pose 0 took 5,347,191
+    // cycles with 8, 5,309,059 with 16 and 5,287,498 with 32 when the pixel
+    // core only drew (tools/pico/run.mjs, at 8dcbdfe).
     static constexpr uint32_t kSlots = 16;
     static constexpr uint32_t kSlotBytes = 672;  // the largest triangle with its setup's input (pipeline.cpp checks)
     uint32_t head;               // triangles put, by render_rows's core
